@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.20)
+project(sph VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "SPH toolchain for planetary impacts: libsph, icgen, sphrun, analyze")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Release uses -O3 (CMake's default for GCC and Clang is already -O3 -DNDEBUG; stated here so it stays).
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+option(SPH_NATIVE "Tune for the building machine (-march=native)" ON)
+option(SPH_BUILD_TESTS "Build the test suite" ON)
+option(SPH_BUILD_BENCH "Build the benchmark programs" ON)
+option(SPH_WITH_MPI "Look for MPI (domain decomposition comes later)" OFF)
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C HL)
+find_package(GSL REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(toml11 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(CGAL REQUIRED)
+# Only the VTK components that analyze uses: XML writers/readers and off-screen rendering.
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage
+             RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle)
+if(SPH_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+
+set(SPH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+add_subdirectory(libsph)
+add_subdirectory(icgen)
+add_subdirectory(sphrun)
+add_subdirectory(analyze)
+if(SPH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SPH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

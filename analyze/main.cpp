@@ -1,0 +1,7 @@
+#include "sph/app/program.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app;
+  sph::app::configure(app, "analyze", "analyze");
+  return sph::app::run(app, argc, argv, [] {});
+}

@@ -1,0 +1,36 @@
+# libsph: every source file under sph/ is part of the library; folders are the modules
+# (see docs/ARCHITECTURE.md). Globbing keeps module work from colliding in this file.
+file(GLOB_RECURSE SPH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sph/*.cpp)
+file(GLOB_RECURSE SPH_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sph/*.hpp)
+
+add_library(sph STATIC ${SPH_SOURCES} ${SPH_HEADERS})
+add_library(sph::sph ALIAS sph)
+target_include_directories(sph PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include>)
+target_include_directories(sph SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(sph
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX toml11::toml11
+  PUBLIC CLI11::CLI11
+  PRIVATE ${HDF5_LIBRARIES} ${HDF5_HL_LIBRARIES} GSL::gsl ${VTK_LIBRARIES})
+# VTK factories (XML writers, off-screen rendering) are registered where VTK is included.
+vtk_module_autoinit(TARGETS sph MODULES ${VTK_LIBRARIES})
+target_compile_options(sph PRIVATE ${SPH_WARNINGS})
+if(SPH_NATIVE)
+  target_compile_options(sph PUBLIC -march=native)
+endif()
+target_compile_definitions(sph PUBLIC SPH_VERSION="${PROJECT_VERSION}")
+set_target_properties(sph PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Export sph::sph so that other projects can find_package(sph).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS sph EXPORT sphTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY sph DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT sphTargets NAMESPACE sph:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sph)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/sphConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/sphConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sph)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sphConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sphConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/sphConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sph)

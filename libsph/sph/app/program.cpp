@@ -1,0 +1,65 @@
+#include "sph/app/program.hpp"
+
+#include <H5Epublic.h>
+
+#include <exception>
+#include <iostream>
+#include <new>
+
+#include "sph/core/error.hpp"
+#include "sph/io/atomic_file.hpp"
+
+namespace sph::app {
+
+void configure(CLI::App& app, const std::string& program, const std::string& description) {
+  app.name(program);
+  app.description(description);
+  app.set_version_flag("--version", program + " (sph toolchain) " SPH_VERSION);
+  app.option_defaults()->always_capture_default();
+}
+
+void warn(const std::string& program, const std::string& message) {
+  std::cerr << program << ": warning: " << message << '\n';
+}
+
+int run(CLI::App& app, int argc, char** argv, const std::function<void()>& work) {
+  const std::string program = app.get_name();
+  // HDF5 would print its own error stack on every failed call; our errors say it in one line.
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  io::install_interrupt_cleanup();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << program << ": error: " << e.what() << "\n"
+              << "Run with --help for more information.\n";
+    return exit_usage;
+  }
+  try {
+    work();
+    return exit_ok;
+  } catch (const UsageError& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+    return exit_usage;
+  } catch (const CLI::ParseError& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+    return exit_usage;
+  } catch (const InputError& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+  } catch (const NumericalError& e) {
+    std::cerr << program << ": error: numerical trouble: " << e.what() << "\n";
+  } catch (const std::bad_alloc&) {
+    std::cerr << program << ": error: out of memory\n";
+  } catch (const std::exception& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+  }
+  io::remove_pending_temporaries();
+  return exit_failure;
+}
+
+}  // namespace sph::app

@@ -1,0 +1,88 @@
+#include "sph/core/fields.hpp"
+
+namespace sph {
+namespace {
+
+constexpr Dimension none{};
+constexpr Dimension length{0, 1, 0, 0};
+constexpr Dimension speed{0, 1, -1, 0};
+constexpr Dimension mass_dim{1, 0, 0, 0};
+constexpr Dimension specific_energy{0, 2, -2, 0};
+constexpr Dimension density_dim{1, -3, 0, 0};
+constexpr Dimension pressure_dim{1, -1, -2, 0};
+constexpr Dimension acceleration_dim{0, 1, -2, 0};
+constexpr Dimension rate_of_specific_energy{0, 2, -3, 0};
+constexpr Dimension temperature_dim{0, 0, 0, 1};
+constexpr Dimension specific_entropy{0, 2, -2, -1};
+constexpr Dimension inverse_time{0, 0, -1, 0};
+
+using K = FieldKind;
+// SWIFT's snapshot names (swiftsim io_properties, planetary scheme) and IC names.
+constexpr std::array<FieldInfo, field_count> table{{
+    {Field::position, "position", "Coordinates", "", K::vector3, length, true,
+     "Co-moving position of the particles"},
+    {Field::velocity, "velocity", "Velocities", "", K::vector3, speed, true,
+     "Peculiar velocities of the particles"},
+    {Field::mass, "mass", "Masses", "", K::real, mass_dim, true, "Masses of the particles"},
+    {Field::smoothing_length, "smoothing_length", "SmoothingLengths", "SmoothingLength", K::real,
+     length, true, "Smoothing lengths (FWHM of the kernel) of the particles"},
+    {Field::internal_energy, "internal_energy", "InternalEnergies", "InternalEnergy", K::real,
+     specific_energy, true, "Specific internal energies of the particles"},
+    {Field::density, "density", "Densities", "Density", K::real, density_dim, true,
+     "Densities of the particles"},
+    {Field::pressure, "pressure", "Pressures", "Pressure", K::real, pressure_dim, true,
+     "Pressures of the particles"},
+    {Field::particle_id, "particle_id", "ParticleIDs", "", K::integer, none, true,
+     "Unique IDs of the particles"},
+    {Field::material_id, "material_id", "MaterialIDs", "", K::integer, none, true,
+     "Material IDs of the particles (SWIFT numbering: type*100 + index)"},
+    {Field::acceleration, "acceleration", "Accelerations", "", K::vector3, acceleration_dim, true,
+     "Accelerations of the particles"},
+    {Field::internal_energy_rate, "internal_energy_rate", "InternalEnergyRates", "", K::real,
+     rate_of_specific_energy, false, "Time derivative of the specific internal energy"},
+    {Field::sound_speed, "sound_speed", "SoundSpeeds", "", K::real, speed, true,
+     "Sound speeds of the particles"},
+    {Field::temperature, "temperature", "Temperatures", "", K::real, temperature_dim, true,
+     "Temperatures of the particles"},
+    {Field::entropy, "entropy", "Entropies", "", K::real, specific_entropy, true,
+     "Specific entropies of the particles"},
+    {Field::potential, "potential", "Potentials", "", K::real, specific_energy, true,
+     "Specific gravitational potentials of the particles (zero at infinity)"},
+    {Field::grad_h, "grad_h", "GradH", "", K::real, none, false,
+     "Grad-h correction Omega (Springel & Hernquist 2002)"},
+    {Field::velocity_divergence, "velocity_divergence", "VelocityDivergences", "", K::real,
+     inverse_time, false, "SPH estimate of div v"},
+    {Field::velocity_curl, "velocity_curl", "VelocityCurls", "", K::real, inverse_time, false,
+     "SPH estimate of |curl v|"},
+    {Field::signal_velocity, "signal_velocity", "SignalVelocities", "", K::real, speed, false,
+     "Maximal pairwise signal velocity"},
+    {Field::neighbour_count, "neighbour_count", "NeighbourCounts", "", K::integer, none, false,
+     "Number of neighbours inside the kernel support"},
+    {Field::peak_pressure, "peak_pressure", "PeakPressures", "", K::real, pressure_dim, true,
+     "Highest pressure each particle has reached"},
+    {Field::clump_id, "clump_id", "ClumpIDs", "", K::integer, none, true,
+     "Friends-of-friends clump of each particle (-1: none)"},
+    {Field::remnant_id, "remnant_id", "RemnantIDs", "", K::integer, none, true,
+     "Bound remnant of each particle (-1: unbound)"},
+}};
+
+constexpr bool table_in_enum_order() {
+  for (std::size_t i = 0; i < table.size(); ++i)
+    if (index(table[i].field) != i) return false;
+  return true;
+}
+static_assert(table_in_enum_order(), "fields.cpp table must follow the Field enum");
+
+}  // namespace
+
+const FieldInfo& info(Field f) { return table[index(f)]; }
+const std::array<FieldInfo, field_count>& all_fields() { return table; }
+
+std::optional<Field> field_by_name(std::string_view name) {
+  for (const auto& fi : table)
+    if (fi.name == name || fi.swift_name == name || (!fi.ic_name.empty() && fi.ic_name == name))
+      return fi.field;
+  return std::nullopt;
+}
+
+}  // namespace sph

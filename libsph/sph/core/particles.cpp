@@ -1,0 +1,141 @@
+#include "sph/core/particles.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace sph {
+namespace {
+int components(FieldKind k) { return k == FieldKind::vector3 ? 3 : (k == FieldKind::real ? 1 : 0); }
+
+template <class T>
+void apply_permutation(std::vector<T>& v, std::span<const std::size_t> order, std::vector<T>& tmp) {
+  tmp.resize(v.size());
+  for (std::size_t i = 0; i < order.size(); ++i) tmp[i] = v[order[i]];
+  v.swap(tmp);
+}
+}  // namespace
+
+void Particles::check(Field f, FieldKind kind) const {
+  const FieldInfo& fi = info(f);
+  if (!allocated_[index(f)])
+    throw std::logic_error("particle field '" + std::string(fi.name) + "' is not allocated");
+  if (fi.kind != kind)
+    throw std::logic_error("particle field '" + std::string(fi.name) + "' accessed as wrong kind");
+}
+
+void Particles::resize(std::size_t n) {
+  for (Field f : fields()) {
+    Storage& s = storage_[index(f)];
+    const FieldKind k = info(f).kind;
+    if (k == FieldKind::integer) s.integer.resize(n, 0);
+    for (int c = 0; c < components(k); ++c) s.real[c].resize(n, 0.0);
+  }
+  size_ = n;
+}
+
+void Particles::require(Field f) {
+  if (allocated_[index(f)]) return;
+  allocated_[index(f)] = true;
+  Storage& s = storage_[index(f)];
+  const FieldKind k = info(f).kind;
+  if (k == FieldKind::integer) s.integer.assign(size_, 0);
+  for (int c = 0; c < components(k); ++c) s.real[c].assign(size_, 0.0);
+}
+
+void Particles::release(Field f) {
+  allocated_[index(f)] = false;
+  storage_[index(f)] = Storage{};
+}
+
+std::vector<Field> Particles::fields() const {
+  std::vector<Field> out;
+  for (std::size_t i = 0; i < field_count; ++i)
+    if (allocated_[i]) out.push_back(static_cast<Field>(i));
+  return out;
+}
+
+std::span<double> Particles::real(Field f) {
+  check(f, FieldKind::real);
+  return storage_[index(f)].real[0];
+}
+std::span<const double> Particles::real(Field f) const {
+  check(f, FieldKind::real);
+  return storage_[index(f)].real[0];
+}
+Vec3Span Particles::vec(Field f) {
+  check(f, FieldKind::vector3);
+  auto& r = storage_[index(f)].real;
+  return {r[0], r[1], r[2]};
+}
+ConstVec3Span Particles::vec(Field f) const {
+  check(f, FieldKind::vector3);
+  const auto& r = storage_[index(f)].real;
+  return {r[0], r[1], r[2]};
+}
+std::span<std::int64_t> Particles::integer(Field f) {
+  check(f, FieldKind::integer);
+  return storage_[index(f)].integer;
+}
+std::span<const std::int64_t> Particles::integer(Field f) const {
+  check(f, FieldKind::integer);
+  return storage_[index(f)].integer;
+}
+
+void Particles::permute(std::span<const std::size_t> order) {
+  if (order.size() != size_) throw std::logic_error("Particles::permute: order has wrong length");
+  std::vector<double> tmp_real;
+  std::vector<std::int64_t> tmp_int;
+  for (Field f : fields()) {
+    Storage& s = storage_[index(f)];
+    const FieldKind k = info(f).kind;
+    if (k == FieldKind::integer) apply_permutation(s.integer, order, tmp_int);
+    for (int c = 0; c < components(k); ++c) apply_permutation(s.real[c], order, tmp_real);
+  }
+}
+
+void Particles::append(const Particles& other) {
+  const std::size_t n0 = size_;
+  for (Field f : other.fields()) require(f);
+  resize(n0 + other.size());
+  for (Field f : other.fields()) {
+    Storage& s = storage_[index(f)];
+    const Storage& o = other.storage_[index(f)];
+    const FieldKind k = info(f).kind;
+    if (k == FieldKind::integer) std::copy(o.integer.begin(), o.integer.end(), s.integer.begin() + n0);
+    for (int c = 0; c < components(k); ++c)
+      std::copy(o.real[c].begin(), o.real[c].end(), s.real[c].begin() + n0);
+  }
+}
+
+void Particles::select(std::span<const std::uint8_t> keep) {
+  if (keep.size() != size_) throw std::logic_error("Particles::select: mask has wrong length");
+  std::vector<std::size_t> order;
+  order.reserve(size_);
+  for (std::size_t i = 0; i < size_; ++i)
+    if (keep[i]) order.push_back(i);
+  for (Field f : fields()) {
+    Storage& s = storage_[index(f)];
+    const FieldKind k = info(f).kind;
+    if (k == FieldKind::integer) {
+      for (std::size_t i = 0; i < order.size(); ++i) s.integer[i] = s.integer[order[i]];
+      s.integer.resize(order.size());
+    }
+    for (int c = 0; c < components(k); ++c) {
+      for (std::size_t i = 0; i < order.size(); ++i) s.real[c][i] = s.real[c][order[i]];
+      s.real[c].resize(order.size());
+    }
+  }
+  size_ = order.size();
+}
+
+std::size_t Particles::bytes_per_particle() const {
+  std::size_t bytes = 0;
+  for (Field f : fields()) {
+    const FieldKind k = info(f).kind;
+    bytes += k == FieldKind::integer ? sizeof(std::int64_t) : components(k) * sizeof(double);
+  }
+  return bytes;
+}
+
+}  // namespace sph

@@ -1,0 +1,75 @@
+#pragma once
+// The particle store: structure of arrays with named fields (see fields.hpp). A field exists
+// only once something asks for it (`require`), so a scene without gravity never allocates
+// `potential`. Vector fields are three separate component arrays (x, y, z) so that neighbour
+// and gravity loops stream through memory and vectorise. Particles can be put in
+// space-filling-curve order with one call that permutes every allocated field (sfc.hpp).
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "sph/core/fields.hpp"
+
+namespace sph {
+
+/// Three component spans of a vector field.
+struct Vec3Span {
+  std::span<double> x, y, z;
+  std::span<double> operator[](int c) const { return c == 0 ? x : (c == 1 ? y : z); }
+};
+struct ConstVec3Span {
+  std::span<const double> x, y, z;
+  std::span<const double> operator[](int c) const { return c == 0 ? x : (c == 1 ? y : z); }
+};
+
+class Particles {
+ public:
+  explicit Particles(std::size_t n = 0) : size_(n) {}
+
+  std::size_t size() const noexcept { return size_; }
+  bool empty() const noexcept { return size_ == 0; }
+  /// Resize every allocated field; new entries are zero.
+  void resize(std::size_t n);
+
+  bool has(Field f) const noexcept { return allocated_[index(f)]; }
+  /// Allocate `f` (zero-filled) if it is not there yet.
+  void require(Field f);
+  /// Free `f` and its memory.
+  void release(Field f);
+  /// The allocated fields, in enum order.
+  std::vector<Field> fields() const;
+
+  // Typed access; throws std::logic_error if the field is absent or of another kind.
+  std::span<double> real(Field f);
+  std::span<const double> real(Field f) const;
+  Vec3Span vec(Field f);
+  ConstVec3Span vec(Field f) const;
+  std::span<std::int64_t> integer(Field f);
+  std::span<const std::int64_t> integer(Field f) const;
+
+  /// Reorder: afterwards particle i is the former particle order[i]. Every allocated field
+  /// moves together. `order` must be a permutation of 0..size()-1.
+  void permute(std::span<const std::size_t> order);
+  /// Append the particles of `other` (which must hold the same fields, or a superset is
+  /// narrowed; missing fields in `other` are zero-filled).
+  void append(const Particles& other);
+  /// Keep only particles whose `keep` flag is set, in order.
+  void select(std::span<const std::uint8_t> keep);
+
+  /// Bytes of field storage per particle (for benchmarks).
+  std::size_t bytes_per_particle() const;
+
+ private:
+  struct Storage {
+    std::array<std::vector<double>, 3> real;  // component arrays; scalars use [0]
+    std::vector<std::int64_t> integer;
+  };
+  void check(Field f, FieldKind kind) const;
+
+  std::size_t size_ = 0;
+  std::array<bool, field_count> allocated_{};
+  std::array<Storage, field_count> storage_{};
+};
+
+}  // namespace sph

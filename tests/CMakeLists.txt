@@ -1,0 +1,39 @@
+# Test suite. Each test is registered with ctest and labelled by its folder:
+#   unit        fast module tests (default suite)
+#   validation  physics against analytic/exact solutions (default suite)
+#   stability   hard cases that must stay finite and bounded (default suite)
+#   long        validation runs too long for the default suite (own command, see README)
+#   cli         the programs' command lines, driven by shell scripts (default suite)
+include(GoogleTest)
+find_package(GTest REQUIRED)
+find_program(SPH_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+
+# One executable per test file (test_<suite>_<file>), so that a module's tests build and
+# run on their own while other modules are being worked on.
+foreach(suite unit validation stability long)
+  file(GLOB suite_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/*.cpp)
+  foreach(src ${suite_sources})
+    get_filename_component(stem ${src} NAME_WE)
+    set(target test_${suite}_${stem})
+    add_executable(${target} ${src})
+    target_link_libraries(${target} PRIVATE sph::sph GTest::gtest GTest::gtest_main)
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_options(${target} PRIVATE ${SPH_WARNINGS})
+    target_compile_definitions(${target} PRIVATE
+      SPH_TEST_PYTHON="${SPH_SYSTEM_PYTHON}"
+      SPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    gtest_discover_tests(${target}
+      TEST_PREFIX "${suite}."
+      PROPERTIES LABELS ${suite} ENVIRONMENT "OMP_NUM_THREADS=2"
+      DISCOVERY_TIMEOUT 60)
+  endforeach()
+endforeach()
+
+# Command-line tests: each script gets the programs' paths in the environment.
+file(GLOB cli_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${cli_scripts})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script})
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 300
+    ENVIRONMENT "ICGEN=$<TARGET_FILE:icgen>;SPHRUN=$<TARGET_FILE:sphrun>;ANALYZE=$<TARGET_FILE:analyze>;PYTHON=${SPH_SYSTEM_PYTHON};SRC_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=2")
+endforeach()
