@@ -27,8 +27,11 @@ int run(CLI::App& app, int argc, char** argv, const std::function<void()>& work)
   // HDF5 would print its own error stack on every failed call; our errors say it in one line.
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   io::install_interrupt_cleanup();
+  // Subcommand callbacks run inside parse(): their errors are caught here too.
   try {
     app.parse(argc, argv);
+    work();
+    return exit_ok;
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -38,16 +41,11 @@ int run(CLI::App& app, int argc, char** argv, const std::function<void()>& work)
   } catch (const CLI::ParseError& e) {
     std::cerr << program << ": error: " << e.what() << "\n"
               << "Run with --help for more information.\n";
+    io::remove_pending_temporaries();
     return exit_usage;
-  }
-  try {
-    work();
-    return exit_ok;
   } catch (const UsageError& e) {
     std::cerr << program << ": error: " << e.what() << "\n";
-    return exit_usage;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << program << ": error: " << e.what() << "\n";
+    io::remove_pending_temporaries();
     return exit_usage;
   } catch (const InputError& e) {
     std::cerr << program << ": error: " << e.what() << "\n";
