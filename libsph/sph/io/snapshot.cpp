@@ -1,0 +1,533 @@
+#include "sph/io/snapshot.hpp"
+
+#include <hdf5_hl.h>
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+#include "sph/core/constants.hpp"
+#include "sph/core/error.hpp"
+#include "sph/eos/material_ids.hpp"
+#include "sph/io/atomic_file.hpp"
+#include "sph/io/hdf5_handle.hpp"
+#include "sph/io/streams.hpp"
+
+namespace sph::io {
+using detail::Handle;
+
+namespace {
+
+constexpr int gadget_types = 6;  // Gadget-2 particle types; SWIFT accepts 6-element arrays
+const char* const particle_group = "/PartType0";
+
+// ---- writing helpers --------------------------------------------------------------------
+
+void write_attribute(hid_t loc, const char* name, hid_t mem_type, const void* data,
+                     hsize_t count) {
+  Handle space = detail::dataspace_handle(count == 1 ? H5Screate(H5S_SCALAR)
+                                                     : H5Screate_simple(1, &count, nullptr));
+  hid_t file_type = mem_type == H5T_NATIVE_DOUBLE   ? H5T_IEEE_F64LE
+                    : mem_type == H5T_NATIVE_FLOAT  ? H5T_IEEE_F32LE
+                    : mem_type == H5T_NATIVE_INT    ? H5T_STD_I32LE
+                    : mem_type == H5T_NATIVE_LLONG  ? H5T_STD_I64LE
+                    : mem_type == H5T_NATIVE_UINT   ? H5T_STD_U32LE
+                                                    : mem_type;
+  Handle attr = detail::attribute_handle(
+      H5Acreate2(loc, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT));
+  if (!attr.valid() || H5Awrite(attr, mem_type, data) < 0)
+    throw std::runtime_error(std::string("HDF5: cannot write attribute ") + name);
+}
+
+void write_double(hid_t loc, const char* name, double v) {
+  write_attribute(loc, name, H5T_NATIVE_DOUBLE, &v, 1);
+}
+void write_float(hid_t loc, const char* name, float v) {
+  write_attribute(loc, name, H5T_NATIVE_FLOAT, &v, 1);
+}
+void write_int(hid_t loc, const char* name, int v) {
+  write_attribute(loc, name, H5T_NATIVE_INT, &v, 1);
+}
+
+void write_string(hid_t loc, const char* name, const std::string& value) {
+  Handle type = detail::type_handle(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type, std::max<std::size_t>(1, value.size()));
+  H5Tset_strpad(type, H5T_STR_NULLPAD);
+  Handle space = detail::dataspace_handle(H5Screate(H5S_SCALAR));
+  Handle attr =
+      detail::attribute_handle(H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT));
+  std::string padded = value.empty() ? std::string(1, '\0') : value;
+  if (!attr.valid() || H5Awrite(attr, type, padded.data()) < 0)
+    throw std::runtime_error(std::string("HDF5: cannot write attribute ") + name);
+}
+
+Handle make_group(hid_t loc, const char* name) {
+  Handle g = detail::group_handle(H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+  if (!g.valid()) throw std::runtime_error(std::string("HDF5: cannot create group ") + name);
+  return g;
+}
+
+// SWIFT's unit expression, e.g. "[ g cm^-3 ]", for a field written in SI.
+std::string unit_expression(const Dimension& d) {
+  std::ostringstream s;
+  auto term = [&](const char* unit, double e) {
+    if (e == 0) return;
+    s << ' ' << unit;
+    if (e != 1) s << '^' << e;
+  };
+  term("g", d.mass);
+  term("cm", d.length);
+  term("s", d.time);
+  term("K", d.temperature);
+  const std::string body = s.str();
+  return body.empty() ? "[ - ]" : "[" + body + " ]";
+}
+
+double si_to_cgs(const Dimension& d) {
+  return std::pow(units::si_mass_in_cgs, d.mass) * std::pow(units::si_length_in_cgs, d.length) *
+         std::pow(units::si_time_in_cgs, d.time) *
+         std::pow(units::si_temperature_in_cgs, d.temperature);
+}
+
+void write_field(hid_t group, const Particles& p, Field f) {
+  const FieldInfo& fi = info(f);
+  const hsize_t n = p.size();
+  const std::string name(fi.swift_name);
+  Handle dataset;
+  if (fi.kind == FieldKind::vector3) {
+    hsize_t dims[2] = {n, 3};
+    Handle space = detail::dataspace_handle(H5Screate_simple(2, dims, nullptr));
+    dataset = detail::dataset_handle(H5Dcreate2(group, name.c_str(), H5T_IEEE_F64LE, space,
+                                                H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    const auto v = p.vec(f);
+    std::vector<double> buffer(3 * n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) buffer[3 * i + c] = v[c][i];
+    if (!dataset.valid() ||
+        H5Dwrite(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0)
+      throw std::runtime_error("HDF5: cannot write dataset " + name);
+  } else {
+    hsize_t dims[1] = {n};
+    Handle space = detail::dataspace_handle(H5Screate_simple(1, dims, nullptr));
+    if (fi.kind == FieldKind::real) {
+      dataset = detail::dataset_handle(H5Dcreate2(group, name.c_str(), H5T_IEEE_F64LE, space,
+                                                  H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+      if (!dataset.valid() || H5Dwrite(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                                       p.real(f).data()) < 0)
+        throw std::runtime_error("HDF5: cannot write dataset " + name);
+    } else {
+      // SWIFT stores MaterialIDs as 32-bit int and ParticleIDs as 64-bit integers.
+      const auto values = p.integer(f);
+      if (f == Field::material_id) {
+        std::vector<int> narrow(values.begin(), values.end());
+        dataset = detail::dataset_handle(H5Dcreate2(group, name.c_str(), H5T_STD_I32LE, space,
+                                                    H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+        if (!dataset.valid() ||
+            H5Dwrite(dataset, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, narrow.data()) < 0)
+          throw std::runtime_error("HDF5: cannot write dataset " + name);
+      } else {
+        dataset = detail::dataset_handle(H5Dcreate2(group, name.c_str(), H5T_STD_I64LE, space,
+                                                    H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+        if (!dataset.valid() || H5Dwrite(dataset, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL,
+                                         H5P_DEFAULT, values.data()) < 0)
+          throw std::runtime_error("HDF5: cannot write dataset " + name);
+      }
+    }
+  }
+  // SWIFT's per-dataset unit metadata (swiftsim io_write_attribute_* in common_io.c).
+  const double factor = si_to_cgs(fi.dimension);
+  write_double(dataset, "Conversion factor to CGS (not including cosmological corrections)",
+               factor);
+  write_double(dataset, "Conversion factor to physical CGS (including cosmological corrections)",
+               factor);
+  write_float(dataset, "U_M exponent", static_cast<float>(fi.dimension.mass));
+  write_float(dataset, "U_L exponent", static_cast<float>(fi.dimension.length));
+  write_float(dataset, "U_t exponent", static_cast<float>(fi.dimension.time));
+  write_float(dataset, "U_I exponent", 0.0f);
+  write_float(dataset, "U_T exponent", static_cast<float>(fi.dimension.temperature));
+  write_float(dataset, "a-scale exponent", 0.0f);
+  write_float(dataset, "h-scale exponent", 0.0f);
+  write_string(dataset, "Expression for physical CGS units", unit_expression(fi.dimension));
+  write_string(dataset, "Description", std::string(fi.description));
+}
+
+void write_contents(hid_t file, const Snapshot& s, const std::vector<Field>& extra) {
+  const Particles& p = s.particles;
+  {
+    Handle header = make_group(file, "/Header");
+    write_attribute(header, "BoxSize", H5T_NATIVE_DOUBLE, s.header.box_size.data(), 3);
+    long long counts[gadget_types] = {static_cast<long long>(p.size()), 0, 0, 0, 0, 0};
+    long long zeros[gadget_types] = {0, 0, 0, 0, 0, 0};
+    double masses[gadget_types] = {0, 0, 0, 0, 0, 0};
+    write_attribute(header, "NumPart_ThisFile", H5T_NATIVE_LLONG, counts, gadget_types);
+    write_attribute(header, "NumPart_Total", H5T_NATIVE_LLONG, counts, gadget_types);
+    write_attribute(header, "NumPart_Total_HighWord", H5T_NATIVE_LLONG, zeros, gadget_types);
+    write_attribute(header, "MassTable", H5T_NATIVE_DOUBLE, masses, gadget_types);
+    write_double(header, "Time", s.header.time);
+    write_double(header, "Redshift", 0.0);
+    write_int(header, "NumFilesPerSnapshot", 1);
+    write_int(header, "Flag_Entropy_ICs", 0);
+    write_int(header, "Dimension", s.header.dimension);
+  }
+  {
+    Handle units = make_group(file, "/Units");
+    write_double(units, "Unit mass in cgs (U_M)", units::si_mass_in_cgs);
+    write_double(units, "Unit length in cgs (U_L)", units::si_length_in_cgs);
+    write_double(units, "Unit time in cgs (U_t)", units::si_time_in_cgs);
+    write_double(units, "Unit current in cgs (U_I)", units::si_current_in_cgs);
+    write_double(units, "Unit temperature in cgs (U_T)", units::si_temperature_in_cgs);
+  }
+  {
+    Handle runtime = make_group(file, "/RuntimePars");
+    write_int(runtime, "PeriodicBoundariesOn", s.header.periodic ? 1 : 0);
+  }
+  {
+    Handle code = make_group(file, "/Code");
+    write_string(code, "Code", "sph toolchain (libsph)");
+    write_string(code, "Version", SPH_VERSION);
+  }
+  {
+    Handle params = make_group(file, "/Parameters");
+    for (const auto& [key, value] : s.parameters) write_string(params, key.c_str(), value);
+  }
+  Handle group = make_group(file, particle_group);
+  for (Field f : p.fields())
+    if (info(f).written || std::find(extra.begin(), extra.end(), f) != extra.end())
+      write_field(group, p, f);
+}
+
+// ---- reading helpers ------------------------------------------------------------------
+
+struct FileUnits {
+  double mass = units::si_mass_in_cgs, length = units::si_length_in_cgs,
+         time = units::si_time_in_cgs, temperature = units::si_temperature_in_cgs;
+  // Factor taking a value in the file's units to SI.
+  double to_si(const Dimension& d) const {
+    return std::pow(mass / units::si_mass_in_cgs, d.mass) *
+           std::pow(length / units::si_length_in_cgs, d.length) *
+           std::pow(time / units::si_time_in_cgs, d.time) *
+           std::pow(temperature / units::si_temperature_in_cgs, d.temperature);
+  }
+};
+
+bool has_link(hid_t loc, const char* name) { return H5Lexists(loc, name, H5P_DEFAULT) > 0; }
+
+bool read_double_attribute(hid_t loc, const char* name, std::vector<double>& out) {
+  if (H5Aexists(loc, name) <= 0) return false;
+  Handle attr = detail::attribute_handle(H5Aopen(loc, name, H5P_DEFAULT));
+  Handle space = detail::dataspace_handle(H5Aget_space(attr));
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  out.assign(static_cast<std::size_t>(std::max<hssize_t>(n, 0)), 0.0);
+  return !out.empty() && H5Aread(attr, H5T_NATIVE_DOUBLE, out.data()) >= 0;
+}
+
+std::string read_string_attribute(hid_t attr) {
+  Handle type = detail::type_handle(H5Aget_type(attr));
+  if (H5Tget_class(type) != H5T_STRING) return {};
+  if (H5Tis_variable_str(type) > 0) {
+    Handle mem = detail::type_handle(H5Tcopy(H5T_C_S1));
+    H5Tset_size(mem, H5T_VARIABLE);
+    char* value = nullptr;
+    if (H5Aread(attr, mem, &value) < 0 || value == nullptr) return {};
+    std::string out(value);
+    H5free_memory(value);
+    return out;
+  }
+  const std::size_t size = H5Tget_size(type);
+  std::string buffer(size, '\0');
+  if (H5Aread(attr, type, buffer.data()) < 0) return {};
+  buffer.resize(std::strlen(buffer.c_str()));
+  return buffer;
+}
+
+FileUnits read_units(hid_t file, const std::string& name) {
+  FileUnits u;
+  if (!has_link(file, "Units")) return u;  // no /Units: the file is taken to be SI
+  Handle g = detail::group_handle(H5Gopen2(file, "Units", H5P_DEFAULT));
+  struct Entry {
+    const char* attr;
+    double* target;
+  } entries[] = {{"Unit mass in cgs (U_M)", &u.mass},
+                 {"Unit length in cgs (U_L)", &u.length},
+                 {"Unit time in cgs (U_t)", &u.time},
+                 {"Unit temperature in cgs (U_T)", &u.temperature}};
+  for (const auto& e : entries) {
+    std::vector<double> v;
+    if (!read_double_attribute(g, e.attr, v))
+      throw InputError(name, std::string("/Units lacks the attribute '") + e.attr + "'");
+    if (!(v[0] > 0) || !std::isfinite(v[0]))
+      throw InputError(name, std::string("/Units attribute '") + e.attr +
+                                 "' is not a positive number (" + std::to_string(v[0]) + ")");
+    *e.target = v[0];
+  }
+  return u;
+}
+
+std::string dataset_path(const std::string& dataset) {
+  return std::string(particle_group) + "/" + dataset;
+}
+
+// Read one field from `group` if a dataset of either SWIFT name is there; checks the shape.
+bool read_field(hid_t group, Field f, Particles& p, std::size_t& n, bool& n_known,
+                const FileUnits& units, const std::string& name) {
+  const FieldInfo& fi = info(f);
+  std::string dataset_name(fi.swift_name);
+  if (!has_link(group, dataset_name.c_str())) {
+    if (fi.ic_name.empty() || !has_link(group, std::string(fi.ic_name).c_str())) return false;
+    dataset_name = fi.ic_name;
+  }
+  const std::string where = dataset_path(dataset_name);
+  Handle dataset = detail::dataset_handle(H5Dopen2(group, dataset_name.c_str(), H5P_DEFAULT));
+  if (!dataset.valid()) throw InputError(name, where + " cannot be opened as a dataset");
+  Handle space = detail::dataspace_handle(H5Dget_space(dataset));
+  const int rank = H5Sget_simple_extent_ndims(space);
+  hsize_t dims[H5S_MAX_RANK] = {};
+  if (rank > 0) H5Sget_simple_extent_dims(space, dims, nullptr);
+  const bool vector = fi.kind == FieldKind::vector3;
+  const bool shape_ok = vector ? (rank == 2 && dims[1] == 3)
+                               : (rank == 1 || (rank == 2 && dims[1] == 1));
+  if (!shape_ok) {
+    std::ostringstream shape;
+    shape << '(';
+    for (int k = 0; k < rank; ++k) shape << (k ? ", " : "") << dims[k];
+    shape << (rank == 1 ? ",)" : ")");
+    throw InputError(name, where + " has shape " + shape.str() + ", expected " +
+                               (vector ? "(N, 3)" : "(N,)"));
+  }
+  Handle type = detail::type_handle(H5Dget_type(dataset));
+  const H5T_class_t cls = H5Tget_class(type);
+  if (cls != H5T_INTEGER && cls != H5T_FLOAT)
+    throw InputError(name, where + " is not numeric");
+  const std::size_t count = dims[0];
+  if (!n_known) {
+    n = count;
+    n_known = true;
+    p.resize(n);
+  } else if (count != n) {
+    throw InputError(name, where + " has " + std::to_string(count) + " entries, expected " +
+                               std::to_string(n) + " (one per particle)");
+  }
+  p.require(f);
+  herr_t status = 0;
+  if (fi.kind == FieldKind::integer) {
+    status = H5Dread(dataset, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                     p.integer(f).data());
+  } else if (vector) {
+    std::vector<double> buffer(3 * count);
+    status = H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data());
+    const auto v = p.vec(f);
+    for (std::size_t i = 0; i < count; ++i)
+      for (int c = 0; c < 3; ++c) v[c][i] = buffer[3 * i + c];
+  } else {
+    status = H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.real(f).data());
+  }
+  if (status < 0) throw InputError(name, where + " cannot be read");
+  const double factor = units.to_si(fi.dimension);
+  if (factor != 1.0 && fi.kind != FieldKind::integer) {
+    const int comps = vector ? 3 : 1;
+    for (int c = 0; c < comps; ++c) {
+      auto values = vector ? p.vec(f)[c] : p.real(f);
+      for (double& x : values) x *= factor;
+    }
+  }
+  return true;
+}
+
+Snapshot read_contents(hid_t file, const std::string& name, const ReadOptions& options) {
+  Snapshot s;
+  const FileUnits units = read_units(file, name);
+  if (has_link(file, "Header")) {
+    Handle header = detail::group_handle(H5Gopen2(file, "Header", H5P_DEFAULT));
+    std::vector<double> v;
+    if (read_double_attribute(header, "Time", v)) s.header.time = v[0] * units.to_si({0, 0, 1, 0});
+    if (read_double_attribute(header, "BoxSize", v)) {
+      const double f = units.to_si({0, 1, 0, 0});
+      for (int c = 0; c < 3; ++c) s.header.box_size[c] = (v.size() >= 3 ? v[c] : v[0]) * f;
+    }
+    if (read_double_attribute(header, "Dimension", v)) s.header.dimension = static_cast<int>(v[0]);
+    if (read_double_attribute(header, "NumPart_Total", v) && v.size() > 1)
+      for (std::size_t t = 1; t < v.size(); ++t)
+        if (v[t] != 0)
+          throw InputError(name, "/Header NumPart_Total lists particles of type " +
+                                     std::to_string(t) +
+                                     "; only gas particles (PartType0) are supported");
+  }
+  if (has_link(file, "RuntimePars")) {
+    Handle rp = detail::group_handle(H5Gopen2(file, "RuntimePars", H5P_DEFAULT));
+    std::vector<double> v;
+    if (read_double_attribute(rp, "PeriodicBoundariesOn", v)) s.header.periodic = v[0] != 0;
+  }
+  if (has_link(file, "Parameters")) {
+    Handle params = detail::group_handle(H5Gopen2(file, "Parameters", H5P_DEFAULT));
+    H5O_info_t oinfo;
+    H5Oget_info2(params, &oinfo, H5O_INFO_NUM_ATTRS);
+    for (hsize_t k = 0; k < oinfo.num_attrs; ++k) {
+      Handle attr = detail::attribute_handle(
+          H5Aopen_by_idx(params, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
+      if (!attr.valid())
+        attr = detail::attribute_handle(
+            H5Aopen_by_idx(params, ".", H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
+      if (!attr.valid()) continue;
+      const ssize_t len = H5Aget_name(attr, 0, nullptr);
+      std::string key(static_cast<std::size_t>(len), '\0');
+      H5Aget_name(attr, static_cast<std::size_t>(len) + 1, key.data());
+      s.parameters.emplace_back(key, read_string_attribute(attr));
+    }
+  }
+  if (!has_link(file, "PartType0"))
+    throw InputError(name, "no particle group /PartType0 (not a SWIFT snapshot or IC file?)");
+  Handle group = detail::group_handle(H5Gopen2(file, particle_group, H5P_DEFAULT));
+  std::size_t n = 0;
+  bool n_known = false;
+  // Coordinates first: they fix N.
+  if (!read_field(group, Field::position, s.particles, n, n_known, units, name))
+    throw InputError(name, "required dataset /PartType0/Coordinates is missing");
+  for (const auto& fi : all_fields()) {
+    if (fi.field == Field::position) continue;
+    const bool got = read_field(group, fi.field, s.particles, n, n_known, units, name);
+    if (!got &&
+        std::find(options.required.begin(), options.required.end(), fi.field) !=
+            options.required.end()) {
+      std::string names = "/PartType0/" + std::string(fi.swift_name);
+      if (!fi.ic_name.empty()) names += " (or " + std::string(fi.ic_name) + ")";
+      throw InputError(name, "required dataset " + names + " is missing");
+    }
+  }
+  if (options.validate) validate_particles(s.particles, name);
+  return s;
+}
+
+void check_signature(const std::string& bytes, const std::string& name) {
+  // The HDF5 superblock signature sits at offset 0, 512, 1024, 2048, ... (HDF5 file format
+  // specification, section II.A).
+  static const char signature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  for (std::size_t offset = 0; offset + 8 <= bytes.size(); offset = offset ? 2 * offset : 512)
+    if (std::memcmp(bytes.data() + offset, signature, 8) == 0) return;
+  throw InputError(name, bytes.empty() ? "is empty, not an HDF5 file" : "is not an HDF5 file");
+}
+
+}  // namespace
+
+void validate_particles(const Particles& p, const std::string& where) {
+  const std::size_t n = p.size();
+  auto bad_value = [&](Field f, std::size_t i, double value, const char* what) {
+    std::ostringstream m;
+    m.precision(17);
+    m << "/PartType0/" << info(f).swift_name << " entry " << i << " " << what << " (" << value
+      << ")";
+    throw InputError(where, m.str());
+  };
+  for (Field f : p.fields()) {
+    const FieldInfo& fi = info(f);
+    if (fi.kind == FieldKind::integer) continue;
+    const int comps = fi.kind == FieldKind::vector3 ? 3 : 1;
+    for (int c = 0; c < comps; ++c) {
+      const auto values = comps == 3 ? p.vec(f)[c] : p.real(f);
+      for (std::size_t i = 0; i < n; ++i)
+        if (!std::isfinite(values[i])) bad_value(f, i, values[i], "is not finite");
+    }
+  }
+  auto positive = [&](Field f) {
+    if (!p.has(f)) return;
+    const auto v = p.real(f);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!(v[i] > 0)) bad_value(f, i, v[i], "is not positive");
+  };
+  positive(Field::mass);
+  positive(Field::smoothing_length);
+  if (p.has(Field::internal_energy)) {
+    const auto u = p.real(Field::internal_energy);
+    for (std::size_t i = 0; i < n; ++i)
+      if (u[i] < 0) bad_value(Field::internal_energy, i, u[i], "is negative");
+  }
+  if (p.has(Field::density)) {
+    const auto rho = p.real(Field::density);
+    for (std::size_t i = 0; i < n; ++i)
+      if (rho[i] < 0) bad_value(Field::density, i, rho[i], "is negative");
+  }
+  if (p.has(Field::particle_id)) {
+    const auto ids = p.integer(Field::particle_id);
+    std::vector<std::int64_t> sorted(ids.begin(), ids.end());
+    std::sort(sorted.begin(), sorted.end());
+    const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
+    if (dup != sorted.end()) {
+      const auto first = std::find(ids.begin(), ids.end(), *dup);
+      const auto second = std::find(first + 1, ids.end(), *dup);
+      throw InputError(where, "/PartType0/ParticleIDs: duplicate ID " + std::to_string(*dup) +
+                                  " at entries " + std::to_string(first - ids.begin()) + " and " +
+                                  std::to_string(second - ids.begin()));
+    }
+  }
+  if (p.has(Field::material_id)) {
+    const auto mat = p.integer(Field::material_id);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!eos::is_known_material_id(mat[i]))
+        throw InputError(where, "/PartType0/MaterialIDs entry " + std::to_string(i) +
+                                    ": unknown material ID " + std::to_string(mat[i]) +
+                                    " (SWIFT numbering: 0 ideal gas, 100-104 Tillotson, "
+                                    "300-307 tables, 400-402 ANEOS, 900-909 custom)");
+  }
+}
+
+std::string snapshot_to_bytes(const Snapshot& snapshot, const std::vector<Field>& extra) {
+  // The "core" driver keeps the file in memory; without a backing store nothing touches disk.
+  Handle fapl = detail::plist_handle(H5Pcreate(H5P_FILE_ACCESS));
+  H5Pset_fapl_core(fapl, 1 << 20, 0);
+  Handle file = detail::file_handle(H5Fcreate("memory.h5", H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
+  if (!file.valid()) throw std::runtime_error("HDF5: cannot create an in-memory file");
+  write_contents(file, snapshot, extra);
+  H5Fflush(file, H5F_SCOPE_GLOBAL);
+  const ssize_t size = H5Fget_file_image(file, nullptr, 0);
+  if (size <= 0) throw std::runtime_error("HDF5: cannot take the in-memory file image");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  H5Fget_file_image(file, bytes.data(), bytes.size());
+  return bytes;
+}
+
+Snapshot snapshot_from_bytes(const std::string& bytes, const std::string& name,
+                             const ReadOptions& options) {
+  check_signature(bytes, name);
+  // DONT_COPY|DONT_RELEASE: HDF5 reads straight from `bytes`, which outlives the file.
+  Handle file = detail::file_handle(
+      H5LTopen_file_image(const_cast<char*>(bytes.data()), bytes.size(),
+                          H5LT_FILE_IMAGE_DONT_COPY | H5LT_FILE_IMAGE_DONT_RELEASE));
+  if (!file.valid()) throw InputError(name, "is not a readable HDF5 file (truncated?)");
+  return read_contents(file, name, options);
+}
+
+Snapshot read_snapshot(const std::string& path, const ReadOptions& options) {
+  if (is_stream(path)) return snapshot_from_bytes(read_standard_input(), "-", options);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a folder, not a file");
+  const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
+  if (is_hdf5 <= 0) {
+    const std::string head = read_file(path).substr(0, 8);
+    throw InputError(path, head.empty() ? "is empty, not an HDF5 file" : "is not an HDF5 file");
+  }
+  Handle file = detail::file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  if (!file.valid()) throw InputError(path, "cannot be opened as HDF5 (truncated or damaged?)");
+  return read_contents(file, path, options);
+}
+
+void write_snapshot(const std::string& path, const Snapshot& snapshot,
+                    const std::vector<Field>& extra) {
+  if (is_stream(path)) {
+    write_standard_output(snapshot_to_bytes(snapshot, extra));
+    return;
+  }
+  AtomicOutput out(path);
+  {
+    Handle file = detail::file_handle(
+        H5Fcreate(out.temporary_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+    if (!file.valid()) throw InputError(path, "cannot create the HDF5 file");
+    write_contents(file, snapshot, extra);
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw InputError(path, "write failed (disk full?)");
+  }
+  out.commit();
+}
+
+}  // namespace sph::io

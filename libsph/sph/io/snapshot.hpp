@@ -1,0 +1,63 @@
+#pragma once
+// Snapshots and initial conditions in SWIFT's HDF5 layout (SWIFT docs: "Initial Conditions",
+// "Snapshots"): /Header (Gadget-2 attributes plus Dimension), /Units (cgs conversion of the
+// base units), /RuntimePars, /Parameters (the run's parameters as string attributes), and
+// /PartType0/<dataset> per field. Writing uses SWIFT's snapshot names (SmoothingLengths,
+// InternalEnergies, ...); reading accepts the snapshot names and SWIFT's IC names
+// (SmoothingLength, InternalEnergy, Density, ...), converting from the file's /Units to SI.
+// A path of "-" means standard output (write) or standard input (read), through HDF5
+// in-memory file images, so that programs chain in pipelines.
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sph/core/particles.hpp"
+
+namespace sph::io {
+
+struct SnapshotHeader {
+  double time = 0.0;                       ///< simulated time, s
+  std::array<double, 3> box_size{0, 0, 0};  ///< periodic box, or the extent SWIFT should use
+  bool periodic = false;
+  int dimension = 3;
+};
+
+struct Snapshot {
+  Particles particles;
+  SnapshotHeader header;
+  /// Run parameters, written as string attributes of /Parameters ("section:key" -> value),
+  /// as SWIFT records its parameter file, so a file is self-describing.
+  std::vector<std::pair<std::string, std::string>> parameters;
+};
+
+struct ReadOptions {
+  /// Fields that must be present; a file without one is rejected, naming the dataset.
+  std::vector<Field> required{Field::position, Field::velocity, Field::mass,
+                              Field::smoothing_length, Field::internal_energy,
+                              Field::particle_id};
+  /// Check every value (finite, positive masses and smoothing lengths, unique IDs, known
+  /// material IDs). Only for trusted internal round trips may this be switched off.
+  bool validate = true;
+};
+
+/// Read a snapshot or IC file ("-" reads standard input). Throws InputError naming the file,
+/// the dataset and the bad value on anything that cannot be used. Fields the file holds but
+/// this toolchain does not know are skipped.
+Snapshot read_snapshot(const std::string& path, const ReadOptions& options = {});
+
+/// Write every allocated field that snapshots carry (FieldInfo::written), atomically ("-"
+/// writes standard output). `extra_fields` forces fields not normally written.
+void write_snapshot(const std::string& path, const Snapshot& snapshot,
+                    const std::vector<Field>& extra_fields = {});
+
+/// The bytes of the HDF5 file that write_snapshot would write (for streams and tests).
+std::string snapshot_to_bytes(const Snapshot& snapshot, const std::vector<Field>& extra_fields = {});
+/// Parse an HDF5 file image; `name` is used in messages.
+Snapshot snapshot_from_bytes(const std::string& bytes, const std::string& name,
+                             const ReadOptions& options = {});
+
+/// Check particle values as read_snapshot does; `where` names the source in messages.
+void validate_particles(const Particles& particles, const std::string& where);
+
+}  // namespace sph::io

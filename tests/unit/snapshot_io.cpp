@@ -1,0 +1,284 @@
+// Snapshot I/O in SWIFT's layout: bit-identical round trips (file and in-memory image),
+// SWIFT IC names written by another tool (h5py), unit conversion, and every bad-input case
+// of issue 2 with its own message and no output left behind.
+#include "sph/io/snapshot.hpp"
+
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <limits>
+
+#include "sph/core/error.hpp"
+#include "sph/io/atomic_file.hpp"
+#include "support/particles_fixture.hpp"
+#include "support/temp_dir.hpp"
+
+namespace sph::io {
+namespace {
+
+Snapshot sample_snapshot(std::size_t n = 257) {
+  Snapshot s;
+  s.particles = test::random_particles(n);
+  s.header.time = 1234.5;
+  s.header.box_size = {1e7, 2e7, 3e7};
+  s.header.periodic = true;
+  s.parameters = {{"hydro:kernel", "wendland_c2"}, {"run:t_end", "0.2"}};
+  return s;
+}
+
+void expect_identical(const Snapshot& a, const Snapshot& b) {
+  ASSERT_EQ(a.particles.size(), b.particles.size());
+  ASSERT_EQ(a.particles.fields(), b.particles.fields());
+  for (Field f : a.particles.fields()) {
+    const FieldInfo& fi = info(f);
+    const std::size_t n = a.particles.size();
+    if (fi.kind == FieldKind::integer) {
+      for (std::size_t i = 0; i < n; ++i)
+        ASSERT_EQ(a.particles.integer(f)[i], b.particles.integer(f)[i]) << fi.name;
+    } else {
+      const int comps = fi.kind == FieldKind::vector3 ? 3 : 1;
+      for (int c = 0; c < comps; ++c) {
+        const auto va = comps == 3 ? a.particles.vec(f)[c] : a.particles.real(f);
+        const auto vb = comps == 3 ? b.particles.vec(f)[c] : b.particles.real(f);
+        // Bit-identical: compare the representation, not a tolerance.
+        ASSERT_EQ(0, std::memcmp(va.data(), vb.data(), n * sizeof(double))) << fi.name;
+      }
+    }
+  }
+  EXPECT_EQ(a.header.time, b.header.time);
+  EXPECT_EQ(a.header.box_size, b.header.box_size);
+  EXPECT_EQ(a.header.periodic, b.header.periodic);
+  EXPECT_EQ(a.parameters, b.parameters);
+}
+
+TEST(SnapshotIO, FileRoundTripIsBitIdentical) {
+  test::TempDir dir;
+  const Snapshot s = sample_snapshot();
+  write_snapshot(dir.file("snap.h5"), s);
+  expect_identical(s, read_snapshot(dir.file("snap.h5")));
+  EXPECT_EQ(dir.entries(), 1u);  // no temporary left behind
+}
+
+TEST(SnapshotIO, MemoryImageRoundTripIsBitIdentical) {
+  const Snapshot s = sample_snapshot();
+  expect_identical(s, snapshot_from_bytes(snapshot_to_bytes(s), "image"));
+}
+
+TEST(SnapshotIO, OnlyWrittenFieldsAreWritten) {
+  Snapshot s = sample_snapshot(10);
+  s.particles.require(Field::grad_h);  // internal scratch field, not in snapshots
+  const Snapshot back = snapshot_from_bytes(snapshot_to_bytes(s), "image");
+  EXPECT_FALSE(back.particles.has(Field::grad_h));
+  EXPECT_FALSE(back.particles.has(Field::potential));
+}
+
+TEST(SnapshotIO, WritesSwiftHeaderAndUnits) {
+  test::TempDir dir;
+  write_snapshot(dir.file("snap.h5"), sample_snapshot(10));
+  hid_t f = H5Fopen(dir.file("snap.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  long long counts[6] = {};
+  hid_t a = H5Aopen_by_name(f, "/Header", "NumPart_Total", H5P_DEFAULT, H5P_DEFAULT);
+  H5Aread(a, H5T_NATIVE_LLONG, counts);
+  H5Aclose(a);
+  EXPECT_EQ(counts[0], 10);
+  double u_l = 0;
+  a = H5Aopen_by_name(f, "/Units", "Unit length in cgs (U_L)", H5P_DEFAULT, H5P_DEFAULT);
+  H5Aread(a, H5T_NATIVE_DOUBLE, &u_l);
+  H5Aclose(a);
+  EXPECT_EQ(u_l, 100.0);  // SI metre in cm
+  for (const char* name : {"Coordinates", "Velocities", "Masses", "SmoothingLengths",
+                           "InternalEnergies", "Densities", "Pressures", "ParticleIDs",
+                           "MaterialIDs"}) {
+    EXPECT_GT(H5Lexists(f, (std::string("/PartType0/") + name).c_str(), H5P_DEFAULT), 0)
+        << name;
+  }
+  // MaterialIDs are 32-bit integers, as SWIFT writes and reads them.
+  hid_t d = H5Dopen2(f, "/PartType0/MaterialIDs", H5P_DEFAULT);
+  hid_t t = H5Dget_type(d);
+  EXPECT_EQ(H5Tget_size(t), 4u);
+  H5Tclose(t);
+  H5Dclose(d);
+  H5Fclose(f);
+}
+
+// A SWIFT/WoMa-style IC written by h5py, with the IC names and in cgs units.
+TEST(SnapshotIO, ReadsSwiftIcWrittenByH5py) {
+  test::TempDir dir;
+  const std::string path = dir.file("woma_ic.hdf5");
+  const std::string script = dir.file("make_ic.py");
+  std::ofstream(script) << R"PY(import sys, h5py, numpy as np
+n = 50
+with h5py.File(sys.argv[1], "w") as f:
+    h = f.create_group("Header")
+    h.attrs["BoxSize"] = 1e10
+    h.attrs["NumPart_Total"] = [n, 0, 0, 0, 0, 0]
+    h.attrs["NumPart_Total_HighWord"] = [0] * 6
+    h.attrs["NumPart_ThisFile"] = [n, 0, 0, 0, 0, 0]
+    h.attrs["Time"] = 0.0
+    h.attrs["NumFilesPerSnapshot"] = 1
+    h.attrs["MassTable"] = [0.0] * 6
+    h.attrs["Flag_Entropy_ICs"] = 0
+    h.attrs["Dimension"] = 3
+    u = f.create_group("Units")
+    u.attrs["Unit mass in cgs (U_M)"] = 1.0
+    u.attrs["Unit length in cgs (U_L)"] = 1.0
+    u.attrs["Unit time in cgs (U_t)"] = 1.0
+    u.attrs["Unit current in cgs (U_I)"] = 1.0
+    u.attrs["Unit temperature in cgs (U_T)"] = 1.0
+    g = f.create_group("PartType0")
+    i = np.arange(n)
+    g.create_dataset("Coordinates", data=np.stack([i * 100.0, i * 200.0, i * 300.0], 1))
+    g.create_dataset("Velocities", data=np.ones((n, 3), dtype=np.float32) * 1e5)
+    g.create_dataset("Masses", data=np.full(n, 1e23))
+    g.create_dataset("SmoothingLength", data=np.full(n, 5e7))
+    g.create_dataset("InternalEnergy", data=np.full(n, 1e10))
+    g.create_dataset("Density", data=np.full(n, 3.0))
+    g.create_dataset("ParticleIDs", data=(i + 1).astype(np.uint64))
+    g.create_dataset("MaterialIDs", data=np.where(i % 2 == 0, 400, 401).astype(np.int32))
+)PY";
+  const std::string cmd = std::string(SPH_TEST_PYTHON) + " " + script + " " + path;
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const Snapshot s = read_snapshot(path);
+  ASSERT_EQ(s.particles.size(), 50u);
+  // cgs -> SI: cm -> m, g -> kg, erg/g -> J/kg, g/cm^3 -> kg/m^3.
+  EXPECT_DOUBLE_EQ(s.particles.vec(Field::position).z[2], 6.0);
+  EXPECT_DOUBLE_EQ(s.particles.vec(Field::velocity).x[0], 1e3);
+  EXPECT_DOUBLE_EQ(s.particles.real(Field::mass)[0], 1e20);
+  EXPECT_DOUBLE_EQ(s.particles.real(Field::smoothing_length)[0], 5e5);
+  EXPECT_DOUBLE_EQ(s.particles.real(Field::internal_energy)[0], 1e6);
+  EXPECT_DOUBLE_EQ(s.particles.real(Field::density)[0], 3000.0);
+  EXPECT_EQ(s.particles.integer(Field::particle_id)[49], 50);
+  EXPECT_EQ(s.particles.integer(Field::material_id)[1], 401);
+  EXPECT_DOUBLE_EQ(s.header.box_size[1], 1e8);
+}
+
+// ---- bad input: each case its own message -----------------------------------------------
+
+std::string read_error(const std::string& path) {
+  try {
+    read_snapshot(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// Write a snapshot, then damage it with `edit` (an h5py snippet acting on file `f`).
+std::string damaged(const test::TempDir& dir, const std::string& edit) {
+  const std::string path = dir.file("bad.h5");
+  write_snapshot(path, sample_snapshot(20));
+  const std::string script = dir.file("edit.py");
+  std::ofstream(script) << "import sys, h5py, numpy as np\nf = h5py.File(sys.argv[1], 'r+')\n"
+                        << edit << "\nf.close()\n";
+  const std::string cmd = std::string(SPH_TEST_PYTHON) + " " + script + " " + path;
+  if (std::system(cmd.c_str()) != 0) return "script failed";
+  return read_error(path);
+}
+
+TEST(SnapshotBadInput, MissingFile) {
+  EXPECT_EQ(read_error("/nonexistent/x.h5"), "/nonexistent/x.h5: no such file");
+}
+
+TEST(SnapshotBadInput, NotHdf5) {
+  test::TempDir dir;
+  std::ofstream(dir.file("text.h5")) << "this is not hdf5\n";
+  EXPECT_EQ(read_error(dir.file("text.h5")), dir.file("text.h5") + ": is not an HDF5 file");
+  std::ofstream(dir.file("empty.h5")).close();
+  EXPECT_EQ(read_error(dir.file("empty.h5")), dir.file("empty.h5") + ": is empty, not an HDF5 file");
+  EXPECT_THROW(snapshot_from_bytes("garbage", "-"), InputError);
+}
+
+TEST(SnapshotBadInput, TruncatedFile) {
+  test::TempDir dir;
+  const std::string bytes = snapshot_to_bytes(sample_snapshot(2000));
+  std::ofstream(dir.file("cut.h5"), std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  EXPECT_NE(read_error(dir.file("cut.h5")), "no error");
+}
+
+TEST(SnapshotBadInput, MissingRequiredDataset) {
+  test::TempDir dir;
+  EXPECT_NE(damaged(dir, "del f['PartType0/Masses']").find("required dataset /PartType0/Masses is missing"),
+            std::string::npos);
+  EXPECT_NE(damaged(dir, "del f['PartType0/SmoothingLengths']")
+                .find("/PartType0/SmoothingLengths (or SmoothingLength) is missing"),
+            std::string::npos);
+  EXPECT_NE(damaged(dir, "del f['PartType0']").find("no particle group /PartType0"),
+            std::string::npos);
+}
+
+TEST(SnapshotBadInput, WrongShapeOrLength) {
+  test::TempDir dir;
+  EXPECT_NE(damaged(dir, "del f['PartType0/Coordinates']\n"
+                         "f['PartType0/Coordinates'] = np.zeros((20, 2))")
+                .find("/PartType0/Coordinates has shape (20, 2), expected (N, 3)"),
+            std::string::npos);
+  EXPECT_NE(damaged(dir, "del f['PartType0/Masses']\nf['PartType0/Masses'] = np.ones(19)")
+                .find("/PartType0/Masses has 19 entries, expected 20"),
+            std::string::npos);
+}
+
+TEST(SnapshotBadInput, NonFiniteValues) {
+  test::TempDir dir;
+  EXPECT_NE(damaged(dir, "f['PartType0/InternalEnergies'][3] = np.nan")
+                .find("/PartType0/InternalEnergies entry 3 is not finite (nan)"),
+            std::string::npos);
+  EXPECT_NE(damaged(dir, "f['PartType0/Coordinates'][5, 1] = np.inf")
+                .find("/PartType0/Coordinates entry 5 is not finite (inf)"),
+            std::string::npos);
+}
+
+TEST(SnapshotBadInput, NonPositiveMassOrSmoothingLength) {
+  test::TempDir dir;
+  EXPECT_NE(damaged(dir, "f['PartType0/Masses'][7] = 0.0")
+                .find("/PartType0/Masses entry 7 is not positive (0)"),
+            std::string::npos);
+  EXPECT_NE(damaged(dir, "f['PartType0/SmoothingLengths'][2] = -1.5")
+                .find("/PartType0/SmoothingLengths entry 2 is not positive (-1.5)"),
+            std::string::npos);
+}
+
+TEST(SnapshotBadInput, DuplicateIds) {
+  test::TempDir dir;
+  EXPECT_NE(damaged(dir, "f['PartType0/ParticleIDs'][9] = 4")
+                .find("duplicate ID 4 at entries 3 and 9"),
+            std::string::npos);
+}
+
+TEST(SnapshotBadInput, UnknownMaterialId) {
+  test::TempDir dir;
+  EXPECT_NE(damaged(dir, "f['PartType0/MaterialIDs'][11] = 555")
+                .find("/PartType0/MaterialIDs entry 11: unknown material ID 555"),
+            std::string::npos);
+}
+
+TEST(SnapshotBadInput, UnwritableFolderLeavesNothing) {
+  try {
+    write_snapshot("/nonexistent-folder/out.h5", sample_snapshot(5));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("output folder '/nonexistent-folder' does not exist"),
+              std::string::npos);
+  }
+  EXPECT_FALSE(std::filesystem::exists("/nonexistent-folder/out.h5"));
+}
+
+TEST(SnapshotBadInput, FailedWriteKeepsExistingOutput) {
+  test::TempDir dir;
+  const std::string path = dir.file("result.h5");
+  write_snapshot(path, sample_snapshot(5));
+  const std::string before = snapshot_to_bytes(read_snapshot(path));
+  Snapshot broken = sample_snapshot(5);
+  broken.parameters.push_back({"", "empty attribute names are rejected by HDF5"});
+  EXPECT_ANY_THROW(write_snapshot(path, broken));
+  remove_pending_temporaries();
+  EXPECT_EQ(snapshot_to_bytes(read_snapshot(path)), before);
+  EXPECT_EQ(dir.entries(), 1u);
+}
+
+}  // namespace
+}  // namespace sph::io
