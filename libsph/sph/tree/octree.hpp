@@ -1,0 +1,69 @@
+#pragma once
+// Octree over particles kept in Morton (Z-curve) order, built top-down from the Morton keys
+// the way Cornerstone's linear octree is (Keller et al. 2023, "Cornerstone: Octree
+// construction algorithms for scalable particle simulations", PASC'23): a node is a
+// contiguous index range whose keys share a prefix; its children split the range where the
+// next octal digit of the key changes (binary search, no particle moves). Levels where all
+// particles fall into one octant are skipped, so the tree has no chains of single children.
+//
+// Each node carries the *tight* bounding box of its particles and the largest support radius
+// H among them. All searches use only these, never the geometric cell, so results are exact
+// whatever the order of the particles: an order that has drifted since the last
+// sort_by_morton only costs efficiency, never correctness (refit() relies on this).
+//
+// Children of a node are contiguous in the node array and always have larger indices than
+// their parent (breadth-first allocation), so moments can be accumulated in one reverse pass.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "sph/core/particles.hpp"
+
+namespace sph::tree {
+
+struct Node {
+  std::array<double, 3> lo, hi;  ///< tight bounding box of the node's particles
+  double h_max;                  ///< largest support radius H = factor * h of its particles
+  std::uint32_t first, last;     ///< particle index range [first, last)
+  std::uint32_t child;           ///< index of the first child (children are contiguous)
+  std::uint32_t nchild;          ///< number of children; 0 for a leaf
+  bool leaf() const { return nchild == 0; }
+  std::uint32_t count() const { return last - first; }
+};
+
+class Octree {
+ public:
+  /// Build over `position` (expected in Morton order, see sph::sort_by_morton). `radius`
+  /// may be empty (h_max = 0) or hold one value per particle; the support radius is
+  /// H = radius_factor * radius[i] (e.g. h and gamma_K). Leaves hold at most `leaf_size`
+  /// particles unless they share one Morton cell at the finest level.
+  void build(ConstVec3Span position, std::span<const double> radius, double radius_factor,
+             std::uint32_t leaf_size = 16);
+  /// New positions and radii with the same topology (cheap; exact; efficiency degrades as
+  /// particles drift from their Morton order).
+  void refit(ConstVec3Span position, std::span<const double> radius, double radius_factor);
+  /// New radii only (e.g. inside the smoothing-length iteration).
+  void update_radius(std::span<const double> radius, double radius_factor);
+
+  const std::vector<Node>& nodes() const { return nodes_; }
+  /// Leaf node indices in particle order.
+  const std::vector<std::uint32_t>& leaves() const { return leaves_; }
+  std::size_t particle_count() const { return n_; }
+  /// Whether the Morton keys were sorted at the last build (diagnostic).
+  bool was_sorted() const { return sorted_; }
+  std::uint32_t leaf_size() const { return leaf_size_; }
+
+ private:
+  void fit_leaves(ConstVec3Span position, std::span<const double> radius, double factor,
+                  bool boxes);
+  void fit_internal(bool boxes);
+
+  std::vector<Node> nodes_;
+  std::vector<std::uint32_t> leaves_;
+  std::size_t n_ = 0;
+  std::uint32_t leaf_size_ = 16;
+  bool sorted_ = true;
+};
+
+}  // namespace sph::tree
