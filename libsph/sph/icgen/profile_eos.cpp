@@ -1,0 +1,52 @@
+#include "sph/icgen/profile_eos.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace sph::icgen {
+
+LayerEos incompressible_eos(double rho, double c_v, int material_id, std::string name) {
+  LayerEos eos;
+  eos.material_id = material_id;
+  eos.name = std::move(name);
+  eos.density = [rho](double, double) { return rho; };
+  eos.internal_energy = [c_v](double, double T) { return c_v * T; };
+  eos.adiabatic_dT_dP = [](double, double) { return 0.0; };
+  return eos;
+}
+
+LayerEos polytrope_eos(double K, double n, int material_id, std::string name) {
+  LayerEos eos;
+  eos.material_id = material_id;
+  eos.name = std::move(name);
+  // rho = (P/K)^(n/(n+1)): the inverse of P = K rho^(1+1/n).
+  eos.density = [K, n](double P, double) { return std::pow(P / K, n / (n + 1.0)); };
+  eos.internal_energy = [K, n](double rho, double) {
+    return n * K * std::pow(rho, 1.0 + 1.0 / n) / rho;
+  };
+  // Barotropic: temperature plays no part; keep it constant along the adiabat.
+  eos.adiabatic_dT_dP = [](double, double) { return 0.0; };
+  return eos;
+}
+
+std::function<double(double P, double T)> adiabat_from_cold_curve(
+    std::function<double(double rho, double u)> pressure, std::function<double(double rho)> u_cold,
+    double c_v, std::function<double(double P, double T)> density) {
+  return [pressure = std::move(pressure), u_cold = std::move(u_cold), c_v,
+          density = std::move(density)](double P, double T) {
+    const double rho = density(P, T);
+    const double u = u_cold(rho) + c_v * T;
+    const double drho = 1e-6 * rho;
+    const double du_cold = (u_cold(rho + drho) - u_cold(rho - drho)) / (2.0 * drho);
+    const double p = pressure(rho, u);
+    const double dP_drho_u = (pressure(rho + drho, u) - pressure(rho - drho, u)) / (2.0 * drho);
+    const double du = 1e-6 * std::max(std::abs(u), 1.0);
+    const double dP_du_rho = (pressure(rho, u + du) - pressure(rho, u - du)) / (2.0 * du);
+    const double dT_drho = (p / (rho * rho) - du_cold) / c_v;
+    const double dP_drho_s = dP_drho_u + p / (rho * rho) * dP_du_rho;
+    return dT_drho / dP_drho_s;
+  };
+}
+
+}  // namespace sph::icgen
