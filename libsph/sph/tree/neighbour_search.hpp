@@ -31,8 +31,11 @@ enum class NeighbourMode { gather, symmetric };
 
 class NeighbourSearch {
  public:
-  explicit NeighbourSearch(Boundary boundary = Boundary::open(), std::uint32_t leaf_size = 16)
-      : boundary_(boundary), leaf_size_(leaf_size) {}
+  /// `leaf_size`: most particles in a tree leaf. `group_size`: particles per walk group, as
+  /// consecutive Morton chunks; 0 makes every leaf a group.
+  explicit NeighbourSearch(Boundary boundary = Boundary::open(), std::uint32_t leaf_size = 16,
+                           std::uint32_t group_size = 32)
+      : boundary_(boundary), leaf_size_(leaf_size), group_size_(group_size) {}
 
   /// Build the tree over `position` (sorted with sph::sort_by_morton for efficiency) with
   /// support radii H_i = support_factor * h[i]. The spans are kept, not copied: they must stay
@@ -52,14 +55,16 @@ class NeighbourSearch {
   template <class F>
   void for_each_group(NeighbourMode mode, F&& f) const;
 
-  /// The candidate list of one group (leaf index g in 0..group_count()-1), into `out`.
+  /// The candidate list of group g (0..group_count()-1), into `out`.
   void candidates(std::size_t g, NeighbourMode mode, std::vector<std::uint32_t>& out,
                   std::vector<std::uint32_t>& stack) const;
 
   /// Every particle j with |x_j - point| < radius (minimum image if periodic), ascending.
   std::vector<std::uint32_t> neighbours_of(std::array<double, 3> point, double radius) const;
 
-  std::size_t group_count() const { return tree_.leaves().size(); }
+  std::size_t group_count() const { return groups_.size(); }
+  /// Group g: particle range and tight box (the h_max field holds the largest H).
+  const Node& group(std::size_t g) const { return groups_[g]; }
   const Octree& tree() const { return tree_; }
   const Boundary& boundary() const { return boundary_; }
   double support(std::size_t i) const { return factor_ * h_[i]; }
@@ -68,7 +73,11 @@ class NeighbourSearch {
   void check_periodic() const;
 
   Boundary boundary_;
+  void make_groups();
+
   std::uint32_t leaf_size_;
+  std::uint32_t group_size_;
+  std::vector<Node> groups_;
   Octree tree_;
   ConstVec3Span pos_{};
   std::span<const double> h_{};
@@ -87,9 +96,7 @@ std::vector<std::vector<std::uint32_t>> brute_force_neighbours(ConstVec3Span pos
 
 template <class F>
 void NeighbourSearch::for_each_group(NeighbourMode mode, F&& f) const {
-  const auto& leaves = tree_.leaves();
-  const auto& nodes = tree_.nodes();
-  const auto ng = static_cast<std::int64_t>(leaves.size());
+  const auto ng = static_cast<std::int64_t>(groups_.size());
   std::exception_ptr error;
   std::atomic<bool> failed{false};
 #pragma omp parallel
@@ -102,7 +109,7 @@ void NeighbourSearch::for_each_group(NeighbourMode mode, F&& f) const {
       if (failed.load(std::memory_order_relaxed)) continue;
       try {
         candidates(static_cast<std::size_t>(g), mode, cand, stack);
-        const Node& grp = nodes[leaves[static_cast<std::size_t>(g)]];
+        const Node& grp = groups_[static_cast<std::size_t>(g)];
         f(grp.first, grp.last, std::span<const std::uint32_t>(cand));
       } catch (...) {
 #pragma omp critical(sph_tree_walk_error)
