@@ -1,0 +1,190 @@
+// Tillotson EOS: pressures against the published formula, continuity across the region
+// boundaries, c^2 against dP/drho along the adiabat, P(rho0, 0) = 0, temperature round trip.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "sph/eos/material_data.hpp"
+#include "sph/eos/materials.hpp"
+
+namespace {
+
+// The parameters as published (VALIDATION.md table: Melosh 1989 app. II; Benz & Asphaug 1999;
+// SWIFT's ice), typed here independently of material_data.cpp.
+struct Published {
+  int id;
+  double rho0, a, b, A, B, E0, E_iv, E_cv, alpha, beta;
+};
+const std::vector<Published> kPublished = {
+    {100, 7800, 0.5, 1.5, 1.28e11, 1.05e11, 9.5e6, 2.4e6, 8.67e6, 5, 5},
+    {101, 2680, 0.5, 1.3, 1.8e10, 1.8e10, 1.6e7, 3.5e6, 1.8e7, 5, 5},
+    {102, 998, 0.7, 0.15, 2.18e9, 1.325e10, 7.0e6, 4.19e5, 2.69e6, 10, 5},
+    {103, 2700, 0.5, 1.5, 2.67e10, 2.67e10, 4.87e8, 4.72e6, 1.82e7, 5, 5},
+    {104, 1293, 0.3, 0.1, 1.07e10, 6.5e10, 1.0e7, 7.73e5, 3.04e6, 10, 5},
+};
+
+// Melosh (1989) eqs. AII-1 (compressed), AII-2 (expanded) and the linear blend in u between
+// E_iv and E_cv (Benz & Asphaug 1999), written once, from the paper.
+double melosh_pressure(const Published& p, double rho, double u) {
+  const double eta = rho / p.rho0, mu = eta - 1.0;
+  const double omega = u / (p.E0 * eta * eta) + 1.0;
+  const double Pc = (p.a + p.b / omega) * rho * u + p.A * mu + p.B * mu * mu;
+  const double z = p.rho0 / rho - 1.0;
+  const double Pe = p.a * rho * u +
+                    (p.b * rho * u / omega + p.A * mu * std::exp(-p.beta * z)) * std::exp(-p.alpha * z * z);
+  if (rho >= p.rho0 || u <= p.E_iv) return Pc;
+  if (u >= p.E_cv) return Pe;
+  return ((u - p.E_iv) * Pe + (p.E_cv - u) * Pc) / (p.E_cv - p.E_iv);
+}
+
+const sph::eos::Materials& mats() {
+  static const sph::eos::Materials m = sph::eos::Materials::with_builtins();
+  return m;
+}
+
+}  // namespace
+
+// Reference states in each region, chosen where the published P is positive and outside the
+// water/ice cut-off (eta >= 0.925), so that the floor and ramp do not act. Tolerance 1e-12
+// relative: the same formula evaluated in a different order, double rounding only.
+TEST(EosTillotson, PressureMatchesPublishedFormula) {
+  for (const auto& p : kPublished) {
+    const std::vector<std::pair<double, double>> states = {
+        {1.3 * p.rho0, 0.5 * p.E_iv},                    // compressed
+        {2.0 * p.rho0, 3.0 * p.E_cv},                    // compressed, hot
+        {0.95 * p.rho0, 0.5 * (p.E_iv + p.E_cv)},        // hybrid
+        {0.5 * p.rho0, 2.0 * p.E_cv},                    // expanded
+        {0.05 * p.rho0, 10.0 * p.E_cv},                  // expanded, vapour
+    };
+    for (const auto& [rho, u] : states) {
+      const double ref = melosh_pressure(p, rho, u);
+      ASSERT_GT(ref, 0) << p.id;
+      EXPECT_NEAR(mats().pressure(p.id, rho, u), ref, 1e-12 * std::fabs(ref))
+          << "material " << p.id << " rho " << rho << " u " << u;
+    }
+  }
+}
+
+// P(rho0, u = 0) = 0: mu = 0 and u = 0 remove every term (Melosh AII-1). Exact.
+TEST(EosTillotson, ZeroPressureAtReferenceState) {
+  for (const auto& p : kPublished) EXPECT_EQ(mats().pressure(p.id, p.rho0, 0.0), 0.0) << p.id;
+}
+
+// Continuity across rho = rho0 (at hybrid u), u = E_iv and u = E_cv (at rho < rho0): steps of
+// 1e-9 relative either side; the jump must be below 1e-6 of P (the slopes times the step are
+// ~1e-8 of P; a discontinuity would be O(1)).
+TEST(EosTillotson, PressureContinuousAcrossRegionBoundaries) {
+  const double e = 1e-9;
+  for (const auto& p : kPublished) {
+    const double um = 0.5 * (p.E_iv + p.E_cv);
+    auto check = [&](double r1, double u1, double r2, double u2, const char* what) {
+      const double P1 = mats().pressure(p.id, r1, u1), P2 = mats().pressure(p.id, r2, u2);
+      EXPECT_NEAR(P1, P2, 1e-6 * std::fmax(std::fabs(P1), 1.0)) << p.id << " " << what;
+    };
+    check(p.rho0 * (1 - e), um, p.rho0 * (1 + e), um, "rho = rho0");
+    check(0.95 * p.rho0, p.E_iv * (1 - e), 0.95 * p.rho0, p.E_iv * (1 + e), "u = E_iv");
+    check(0.95 * p.rho0, p.E_cv * (1 - e), 0.95 * p.rho0, p.E_cv * (1 + e), "u = E_cv");
+    check(0.5 * p.rho0, p.E_cv * (1 - e), 0.5 * p.rho0, p.E_cv * (1 + e), "u = E_cv, rho0/2");
+  }
+}
+
+// c^2 = (dP/drho)_s against a central difference along the adiabat du/drho = P/rho^2 (each
+// side reached by one RK4 step), with the sound-speed floor off (c_min_fraction = 0).
+// Step h = 1e-4 rho: truncation ~ h^2 P''' ~ 1e-8 relative; tolerance 1e-6 relative.
+TEST(EosTillotson, SoundSpeedMatchesAdiabaticDerivative) {
+  for (const auto& p : kPublished) {
+    sph::eos::Material m = *sph::eos::find_builtin_material(p.id);
+    m.tillotson.c_min_fraction = 0;
+    const std::vector<std::pair<double, double>> states = {
+        {1.3 * p.rho0, 0.5 * p.E_iv},  {2.0 * p.rho0, 3.0 * p.E_cv},
+        {0.95 * p.rho0, 0.3 * p.E_iv + 0.7 * p.E_cv}, {0.95 * p.rho0, 0.7 * p.E_iv + 0.3 * p.E_cv},
+        {0.5 * p.rho0, 2.0 * p.E_cv},  {0.05 * p.rho0, 10.0 * p.E_cv},
+    };
+    for (const auto& [rho, u] : states) {
+      auto P = [&](double r, double uu) { return sph::eos::material_pressure(m, r, uu); };
+      auto step = [&](double h) {  // RK4 for du/drho = P/rho^2 from (rho, u) to rho + h
+        auto f = [&](double r, double uu) { return P(r, uu) / (r * r); };
+        const double k1 = f(rho, u), k2 = f(rho + h / 2, u + h / 2 * k1),
+                     k3 = f(rho + h / 2, u + h / 2 * k2), k4 = f(rho + h, u + h * k3);
+        return u + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      };
+      const double h = 1e-4 * rho;
+      const double c2_num = (P(rho + h, step(h)) - P(rho - h, step(-h))) / (2 * h);
+      const double c = sph::eos::evaluate_state(m, rho, u).c;
+      EXPECT_NEAR(c * c, c2_num, 1e-6 * std::fabs(c2_num)) << p.id << " rho " << rho << " u " << u;
+    }
+  }
+}
+
+// Floors: cold expanded granite goes to P_min = 0 (no tension) with c at the floor sqrt(A/rho0).
+TEST(EosTillotson, FloorAndCutOff) {
+  const auto s = mats().state(101, 0.8 * 2680, 1e4);
+  EXPECT_EQ(s.P, 0.0);
+  EXPECT_NEAR(s.c, std::sqrt(1.8e10 / 2680), 1e-9 * s.c);
+  // Water below eta_zero = 0.875 at small u: the compressed branch is cut to zero (otherwise
+  // B - A = 11 GPa of spurious pressure).
+  EXPECT_EQ(mats().pressure(102, 0.5 * 998, 1e3), 0.0);
+}
+
+// u = u_cold(rho) + c_v T and back: relative 1e-12 (the same interpolated u_cold both ways).
+TEST(EosTillotson, TemperatureRoundTrip) {
+  for (const auto& p : kPublished)
+    for (double f : {0.5, 1.0, 1.5, 3.0})
+      for (double T : {10.0, 300.0, 5000.0}) {
+        const double rho = f * p.rho0;
+        const double u = mats().internal_energy(p.id, rho, T);
+        EXPECT_NEAR(mats().temperature(p.id, rho, u), T, 1e-9 * T) << p.id << " " << rho;
+        EXPECT_NEAR(mats().internal_energy(p.id, rho, mats().temperature(p.id, rho, u)), u, 1e-12 * u);
+      }
+}
+
+// u_cold(rho) against an independent RK4 integration of du/drho = P/rho^2 with the test's
+// own formula, 20000 steps from rho0: agreement 1e-7 relative (RK4 error ~1e-14; the
+// library's Hermite table ~1e-9).
+TEST(EosTillotson, ColdCurveMatchesIndependentIntegration) {
+  for (const auto& p : kPublished) {
+    const double rho1 = 2.0 * p.rho0;
+    const int n = 20000;
+    const double h = (rho1 - p.rho0) / n;
+    double r = p.rho0, u = 0;
+    auto f = [&](double rr, double uu) { return std::fmax(melosh_pressure(p, rr, uu), 0.0) / (rr * rr); };
+    for (int i = 0; i < n; ++i) {
+      const double k1 = f(r, u), k2 = f(r + h / 2, u + h / 2 * k1), k3 = f(r + h / 2, u + h / 2 * k2),
+                   k4 = f(r + h, u + h * k3);
+      u += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      r += h;
+    }
+    EXPECT_NEAR(mats().internal_energy(p.id, rho1, 0.0), u, 1e-7 * u) << p.id;
+    EXPECT_NEAR(mats().internal_energy(p.id, p.rho0, 0.0), 0.0, 1e-6) << p.id;
+  }
+}
+
+// density(P, T) inverts P(rho, u(rho, T)) on the condensed branch: 1e-9 relative.
+TEST(EosTillotson, DensityFromPressureAndTemperature) {
+  for (const auto& p : kPublished)
+    for (double f : {1.0, 1.2, 2.0})
+      for (double T : {300.0, 2000.0}) {
+        const double rho = f * p.rho0;
+        const double P = mats().pressure(p.id, rho, mats().internal_energy(p.id, rho, T));
+        EXPECT_NEAR(mats().density(p.id, P, T), rho, 1e-9 * rho) << p.id << " f " << f << " T " << T;
+      }
+  // Surface of a granite body: 1 bar, 300 K is slightly expanded, below rho0.
+  const double rs = mats().density(101, 1e5, 300);
+  EXPECT_LT(rs, 2680);
+  EXPECT_GT(rs, 2400);
+  EXPECT_EQ(mats().reference_density(101), 2680);
+}
+
+// The adiabat there and back returns to the start (ODE tolerance 1e-12 -> 1e-8 relative), and
+// it obeys du/drho = P/rho^2 at the start (central difference, 1e-5 relative).
+TEST(EosTillotson, AdiabatHelper) {
+  const double rho0 = 2680, u0 = 1e6;
+  const double u1 = mats().internal_energy_on_adiabat(101, rho0, u0, 1.5 * rho0);
+  EXPECT_NEAR(mats().internal_energy_on_adiabat(101, 1.5 * rho0, u1, rho0), u0, 1e-8 * u0);
+  const double h = 1e-4 * rho0;
+  const double d = (mats().internal_energy_on_adiabat(101, rho0, u0, rho0 + h) -
+                    mats().internal_energy_on_adiabat(101, rho0, u0, rho0 - h)) / (2 * h);
+  const double P = mats().pressure(101, rho0, u0);
+  EXPECT_NEAR(d, P / (rho0 * rho0), 1e-5 * P / (rho0 * rho0));
+}
