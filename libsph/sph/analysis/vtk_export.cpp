@@ -1,0 +1,162 @@
+#include "sph/analysis/vtk_export.hpp"
+
+#include <vtkCellArray.h>
+#include <vtkCellType.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIdTypeArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkTypeInt64Array.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridWriter.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "sph/core/error.hpp"
+#include "sph/io/atomic_file.hpp"
+
+namespace sph::analysis {
+
+namespace {
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string format_double(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+void write_vtu(const io::Snapshot& snapshot, const std::string& path) {
+  const Particles& p = snapshot.particles;
+  const auto n = static_cast<vtkIdType>(p.size());
+
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(n);
+  if (p.has(Field::position)) {
+    const auto x = p.vec(Field::position);
+    auto* dst = static_cast<double*>(points->GetVoidPointer(0));
+    for (vtkIdType i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) dst[3 * i + c] = x[c][static_cast<std::size_t>(i)];
+  }
+
+  // One vertex cell per point: without cells ParaView shows nothing in most representations
+  // (a known complaint, VALIDATION.md "particle files that ParaView does not render").
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetNumberOfValues(n + 1);
+  connectivity->SetNumberOfValues(n);
+  for (vtkIdType i = 0; i <= n; ++i) offsets->SetValue(i, i);
+  for (vtkIdType i = 0; i < n; ++i) connectivity->SetValue(i, i);
+  vtkNew<vtkCellArray> cells;
+  cells->SetData(offsets, connectivity);
+  vtkNew<vtkUnsignedCharArray> types;
+  types->SetNumberOfValues(n);
+  types->FillValue(VTK_VERTEX);
+
+  vtkNew<vtkUnstructuredGrid> grid;
+  grid->SetPoints(points);
+  grid->SetCells(types, cells);
+
+  for (Field f : p.fields()) {
+    if (f == Field::position) continue;
+    const FieldInfo& fi = info(f);
+    const std::string name(fi.swift_name);
+    if (fi.kind == FieldKind::integer) {
+      vtkNew<vtkTypeInt64Array> a;
+      a->SetName(name.c_str());
+      a->SetNumberOfValues(n);
+      const auto src = p.integer(f);
+      for (vtkIdType i = 0; i < n; ++i) a->SetValue(i, src[static_cast<std::size_t>(i)]);
+      grid->GetPointData()->AddArray(a);
+    } else {
+      const int nc = fi.kind == FieldKind::vector3 ? 3 : 1;
+      vtkNew<vtkDoubleArray> a;
+      a->SetName(name.c_str());
+      a->SetNumberOfComponents(nc);
+      a->SetNumberOfTuples(n);
+      double* dst = a->GetPointer(0);
+      if (nc == 3) {
+        const auto v = p.vec(f);
+        for (vtkIdType i = 0; i < n; ++i)
+          for (int c = 0; c < 3; ++c) dst[3 * i + c] = v[c][static_cast<std::size_t>(i)];
+      } else {
+        const auto v = p.real(f);
+        for (vtkIdType i = 0; i < n; ++i) dst[i] = v[static_cast<std::size_t>(i)];
+      }
+      grid->GetPointData()->AddArray(a);
+    }
+  }
+  // "TimeValue" field data is what ParaView shows as the time of a lone file.
+  vtkNew<vtkDoubleArray> time;
+  time->SetName("TimeValue");
+  time->SetNumberOfValues(1);
+  time->SetValue(0, snapshot.header.time);
+  grid->GetFieldData()->AddArray(time);
+
+  io::AtomicOutput out(path);
+  vtkNew<vtkXMLUnstructuredGridWriter> writer;
+  writer->SetInputData(grid);
+  writer->SetFileName(out.temporary_path().c_str());
+  writer->SetDataModeToAppended();
+  writer->EncodeAppendedDataOff();  // raw binary after <AppendedData>
+  writer->SetCompressorTypeToZLib();
+  writer->SetHeaderTypeToUInt64();  // arrays beyond 4 GiB
+  if (writer->Write() != 1) throw InputError(path, "VTK could not write the file (disk full?)");
+  out.commit();
+}
+
+void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries) {
+  std::ostringstream s;
+  s << "<?xml version=\"1.0\"?>\n"
+       "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+       "  <Collection>\n";
+  for (const auto& e : entries)
+    s << "    <DataSet timestep=\"" << format_double(e.time) << "\" group=\"\" part=\"0\" file=\""
+      << xml_escape(e.file) << "\"/>\n";
+  s << "  </Collection>\n</VTKFile>\n";
+  io::write_file_atomically(path, s.str());
+}
+
+std::vector<PvdEntry> export_run(const std::vector<std::string>& snapshot_files,
+                                 const std::string& pvd_path) {
+  namespace fs = std::filesystem;
+  const fs::path pvd(pvd_path);
+  const fs::path folder = pvd.has_parent_path() ? pvd.parent_path() : fs::path(".");
+  const std::string stem = pvd.stem().string();
+  const int digits = snapshot_files.size() > 10000 ? 6 : 4;
+  std::vector<PvdEntry> entries;
+  io::ReadOptions options;
+  options.required = {Field::position};  // export whatever the file holds
+  for (std::size_t k = 0; k < snapshot_files.size(); ++k) {
+    const io::Snapshot snap = io::read_snapshot(snapshot_files[k], options);
+    char index[32];
+    std::snprintf(index, sizeof index, "%0*zu", digits, k);
+    const std::string name = stem + "_" + index + ".vtu";
+    write_vtu(snap, (folder / name).string());
+    entries.push_back({snap.header.time, name});
+  }
+  write_pvd(pvd_path, entries);
+  return entries;
+}
+
+}  // namespace sph::analysis
