@@ -32,6 +32,11 @@ if(SPH_WITH_MPI)
 endif()
 
 set(SPH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports -Wrestrict inside std::string's operator+ at -O3 (GCC bug 105329), a
+  # false positive in the standard library, not in our code.
+  list(APPEND SPH_WARNINGS -Wno-restrict)
+endif()
 
 add_subdirectory(libsph)
 add_subdirectory(icgen)

@@ -1,7 +1,56 @@
+// sphrun: runs a scene (PRODUCT.md). Thin: parse the command line, read the scene and the
+// initial conditions, hand them to libsph's integrator.
+#include <omp.h>
+
+#include <iostream>
+
 #include "sph/app/program.hpp"
+#include "sph/core/error.hpp"
+#include "sph/integrator/simulation.hpp"
+#include "sph/io/snapshot.hpp"
+#include "sph/scene/scene.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app;
-  sph::app::configure(app, "sphrun", "sphrun");
-  return sph::app::run(app, argc, argv, [] {});
+  sph::app::configure(app, "sphrun",
+                      "Run an SPH scene: only the effects the scene names are simulated.");
+  std::string scene_path, ic, out, resume;
+  std::vector<std::string> overrides;
+  int threads = 0;
+  bool quiet = false;
+  app.add_option("scene", scene_path, "Scene file (TOML)")->required();
+  app.add_option("--ic", ic, "Initial conditions (HDF5, SWIFT layout; - for standard input); "
+                             "overrides run.ic");
+  app.add_option("--out", out, "Output folder; overrides run.output_dir");
+  app.add_option("--set", overrides, "Override a scene entry: section.key=value (repeatable)");
+  app.add_option("--threads", threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--resume", resume, "Resume the run in DIR from its last checkpoint");
+  app.add_flag("--quiet", quiet, "No progress or summary on standard error");
+  return sph::app::run(app, argc, argv, [&] {
+    if (threads > 0) omp_set_num_threads(threads);
+    sph::scene::Scene scene = sph::scene::load_scene(scene_path, overrides);
+    if (!out.empty()) scene.run.output_dir = out;
+    sph::integrator::RunOptions options;
+    options.progress = !quiet;
+    const auto effects = scene.effects();
+    if (!quiet) {
+      std::string list;
+      for (const auto& e : effects) list += (list.empty() ? "" : ", ") + e;
+      std::cerr << "sphrun: effects on: " << (list.empty() ? "none (ballistic motion)" : list)
+                << "\n";
+    }
+    if (!resume.empty()) {
+      options.resume_dir = resume;
+      sph::integrator::resume_scene(scene, options);
+      return;
+    }
+    if (!ic.empty()) scene.run.ic = ic;
+    if (scene.run.ic.empty())
+      throw sph::InputError(scene_path, "no initial conditions: set [run] ic or pass --ic");
+    sph::io::ReadOptions ro;
+    if (!scene.hydro) ro.required = {sph::Field::position, sph::Field::velocity, sph::Field::mass};
+    sph::io::Snapshot initial = sph::io::read_snapshot(scene.run.ic, ro);
+    sph::integrator::run_scene(scene, std::move(initial), options);
+  });
 }

@@ -32,6 +32,8 @@ enum class Field : std::uint8_t {
   velocity_curl,     // |curl v|, for the Balsara switch
   signal_velocity,   // max_j v_sig,ij
   neighbour_count,
+  velocity_half,          // leapfrog: v at the half step while forces use the predicted v
+  internal_energy_half,   // leapfrog: u at the half step
   peak_pressure,
   clump_id,
   remnant_id,

@@ -1,0 +1,42 @@
+#pragma once
+// Conserved quantities and the diagnostics table (PRODUCT.md: diagnostics.tsv columns
+// `step time dt E_kin E_int E_pot E_tot p_x p_y p_z L_x L_y L_z wall_s updates_per_s`, then
+// the wall time of each phase in that step).
+#include <array>
+#include <cstdio>
+#include <string>
+
+#include "sph/core/particles.hpp"
+#include "sph/core/phase_timer.hpp"
+
+namespace sph::integrator {
+
+struct Conserved {
+  double kinetic = 0, internal = 0, potential = 0;
+  std::array<double, 3> momentum{0, 0, 0}, angular_momentum{0, 0, 0};
+  double momentum_scale = 0;  ///< sum m |v|: the scale against which momentum drift is judged
+  double total() const { return kinetic + internal + potential; }
+};
+
+/// Sums in particle order, serially, so that the numbers do not depend on the thread count.
+Conserved measure(const Particles& p);
+
+class DiagnosticsTable {
+ public:
+  /// Opens `path` for appending; a new file gets the header. With `resume_step` >= 0, rows
+  /// after that step are dropped first (a resumed run rewrites them).
+  DiagnosticsTable(const std::string& path, long resume_step = -1);
+  ~DiagnosticsTable();
+  DiagnosticsTable(const DiagnosticsTable&) = delete;
+  DiagnosticsTable& operator=(const DiagnosticsTable&) = delete;
+
+  void write(long step, double time, double dt, const Conserved& c, double wall_s,
+             double updates_per_s, const std::array<double, phase_count>& phase_seconds);
+  void flush();
+
+ private:
+  std::FILE* file_ = nullptr;
+  std::string path_;
+};
+
+}  // namespace sph::integrator

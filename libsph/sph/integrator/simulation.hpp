@@ -1,0 +1,46 @@
+#pragma once
+// A run of a scene: the step recipe in one place (docs/ARCHITECTURE.md, "Step recipe").
+//
+//   kick half:  v_half = v + a dt/2,  u_half = u + du/dt dt/2
+//   drift:      x += v_half dt;  predict v = v_half + a dt/2, u = u_half + du/dt dt/2
+//   derivatives at the new positions (each effect only if the scene names it):
+//               sort (Morton) -> tree + density/h -> EOS -> hydro forces -> gravity -> damping
+//   kick half:  v = v_half + a_new dt/2,  u = u_half + du/dt_new dt/2
+//
+// Kick-drift-kick leapfrog (Springel 2005, GADGET-2, sec. 3; Price 2012, sec. 6) with one
+// global step from the CFL, acceleration, energy-change and gravity criteria. The step is
+// global now; the criteria are per particle so that power-of-two time-step bins can follow.
+#include <functional>
+#include <string>
+
+#include "sph/io/snapshot.hpp"
+#include "sph/scene/scene.hpp"
+
+namespace sph::integrator {
+
+struct RunOptions {
+  bool progress = true;       ///< progress lines on standard error
+  std::string resume_dir;     ///< resume from resume_dir/checkpoint.h5
+  std::string program = "sphrun";
+};
+
+struct RunSummary {
+  long steps = 0;
+  double time = 0;
+  double wall_seconds = 0;
+  double updates_per_second = 0;  ///< particle-updates per second over the run
+  double energy_drift = 0;        ///< |E_tot - E_tot(0)| / (|E_kin| + |E_int| + |E_pot|)(0)
+  double momentum_drift = 0;      ///< |p - p(0)| / sum m|v| (max over the run)
+  double angular_momentum_drift = 0;
+  int snapshots_written = 0;
+};
+
+/// Run `scene` from `initial` (already read; validated). Writes snapshots, diagnostics.tsv
+/// and checkpoints to scene.run.output_dir. Throws NumericalError after writing a last
+/// snapshot if the state goes bad.
+RunSummary run_scene(const scene::Scene& scene, io::Snapshot initial, const RunOptions& options);
+
+/// Resume: read output_dir/checkpoint.h5 and continue to scene.run.t_end.
+RunSummary resume_scene(const scene::Scene& scene, const RunOptions& options);
+
+}  // namespace sph::integrator

@@ -1,0 +1,46 @@
+#include "sph/integrator/time_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sph::integrator {
+
+double particle_time_step(const Particles& p, std::size_t i, const TimeStepCriteria& c, bool hydro) {
+  double dt = std::numeric_limits<double>::infinity();
+  if (!hydro) return dt;
+  const double h = p.real(Field::smoothing_length)[i];
+  const double vsig = p.real(Field::signal_velocity)[i];
+  if (vsig > 0) dt = std::min(dt, 2.0 * c.cfl * c.kernel_gamma * h / vsig);
+  const auto a = p.vec(Field::acceleration);
+  const double amag = std::sqrt(a.x[i] * a.x[i] + a.y[i] * a.y[i] + a.z[i] * a.z[i]);
+  if (amag > 0) dt = std::min(dt, c.accel_factor * std::sqrt(h / amag));
+  const double u = p.real(Field::internal_energy)[i];
+  const double du = p.real(Field::internal_energy_rate)[i];
+  if (du < 0 && u > 0) dt = std::min(dt, c.u_change * u / -du);
+  return dt;
+}
+
+double global_time_step(const Particles& p, const TimeStepCriteria& c, bool hydro) {
+  double dt = std::numeric_limits<double>::infinity();
+  const std::size_t n = p.size();
+  if (!hydro) return dt;
+#pragma omp parallel for reduction(min : dt) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) dt = std::min(dt, particle_time_step(p, i, c, hydro));
+  return dt;
+}
+
+std::size_t argmin_time_step(const Particles& p, const TimeStepCriteria& c, bool hydro) {
+  std::size_t best = 0;
+  double dt = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double d = particle_time_step(p, i, c, hydro);
+    if (d < dt) {
+      dt = d;
+      best = i;
+    }
+  }
+  return best;
+}
+
+}  // namespace sph::integrator

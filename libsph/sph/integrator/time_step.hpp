@@ -1,0 +1,27 @@
+#pragma once
+// Per-particle time-step criteria; the global step is their minimum. Kept per particle so
+// that power-of-two time-step bins can follow without changing the criteria.
+//   CFL:          dt_i = 2 cfl H_i / v_sig,i       (SWIFT's form, H = gamma_K h)
+//   acceleration: dt_i = accel_factor sqrt(h_i / |a_i|)  (Monaghan 1992, sec. 10)
+//   energy:       dt_i = u_change u_i / |du_i/dt|  where u falls (keeps u positive)
+#include <cstddef>
+
+#include "sph/core/particles.hpp"
+
+namespace sph::integrator {
+
+struct TimeStepCriteria {
+  double cfl = 0.2;
+  double accel_factor = 0.25;
+  double u_change = 0.25;
+  double kernel_gamma = 1.936492;
+};
+
+/// The particle's time step (infinity when no criterion applies).
+double particle_time_step(const Particles& p, std::size_t i, const TimeStepCriteria& c, bool hydro);
+/// Minimum over particles (exact: does not depend on the thread count).
+double global_time_step(const Particles& p, const TimeStepCriteria& c, bool hydro);
+/// The particle that sets the global step.
+std::size_t argmin_time_step(const Particles& p, const TimeStepCriteria& c, bool hydro);
+
+}  // namespace sph::integrator

@@ -1,0 +1,29 @@
+#pragma once
+// Density by kernel summation (seed eq. 14) with the smoothing length solved per particle
+// together with it: rho_i = sum_j m_j W(r_ij, h_i) and h_i = eta (m_i/rho_i)^(1/d)
+// (Springel & Hernquist 2002, eq. 5-6; Price 2012, sec. 3.2), by Newton-Raphson on
+// f(h) = rho_sum(h) - m (eta/h)^d. Also the grad-h term
+//   Omega_i = 1 + h_i/(d rho_i) sum_j m_j dW_ij/dh      (Price 2012, eq. 47, d = dimension)
+// and the velocity divergence and curl that the Balsara switch needs.
+#include <cstddef>
+
+#include "sph/core/particles.hpp"
+#include "sph/scene/scene.hpp"
+#include "sph/tree/neighbour_search.hpp"
+
+namespace sph::physics {
+
+struct DensityStats {
+  std::size_t passes = 0;          ///< tree walks needed (1 unless some h outgrew the search)
+  std::size_t max_iterations = 0;  ///< most Newton iterations of any particle
+  std::size_t pairs = 0;           ///< kernel evaluations at convergence (interactions)
+  std::size_t clamped = 0;         ///< particles held at h_min or h_max
+};
+
+/// Computes density, smoothing_length, grad_h, velocity_divergence, velocity_curl and
+/// neighbour_count (all required on `p`) for every particle. `search` is rebuilt here.
+/// With fixed_h the smoothing lengths are kept and Omega = 1 (no h-rho coupling).
+DensityStats compute_density(Particles& p, tree::NeighbourSearch& search,
+                             const scene::HydroConfig& config, int dimension);
+
+}  // namespace sph::physics

@@ -1,0 +1,34 @@
+#pragma once
+// Hydrodynamic accelerations and heating in the grad-h form (Springel & Hernquist 2002,
+// eq. 7; Price 2012, eq. 62-63), the seed's eqs. 12-13 with the Omega terms:
+//   dv_i/dt = -sum_j m_j [ P_i/(Omega_i rho_i^2) grad_i W_ij(h_i)
+//                        + P_j/(Omega_j rho_j^2) grad_i W_ij(h_j) + Pi_ij grad_i W_ij ]
+//   du_i/dt =  P_i/(Omega_i rho_i^2) sum_j m_j v_ij . grad_i W_ij(h_i)
+//            + 1/2 sum_j m_j Pi_ij v_ij . grad_i W_ij     (+ conductivity)
+// with the symmetrised gradient for the viscous terms. Each i sums over its own candidates
+// (no write to j), so threads never race and the result does not depend on thread count.
+#include "sph/core/particles.hpp"
+#include "sph/scene/scene.hpp"
+#include "sph/tree/neighbour_search.hpp"
+
+namespace sph::physics {
+
+struct ForceConfig {
+  const scene::HydroConfig* hydro = nullptr;
+  const scene::ArtificialViscosityConfig* viscosity = nullptr;      ///< null: none
+  const scene::ArtificialConductivityConfig* conductivity = nullptr;  ///< null: none
+  int dimension = 3;
+};
+
+struct ForceStats {
+  std::size_t pairs = 0;
+};
+
+/// Adds to acceleration and internal_energy_rate (sets them: callers add gravity etc. after)
+/// and sets signal_velocity. Needs density, pressure, sound_speed, grad_h, velocity (the
+/// predicted one), velocity_divergence and velocity_curl. The search must have been built in
+/// this step (compute_density does); it is re-supported with the converged h here.
+ForceStats compute_hydro_forces(Particles& p, tree::NeighbourSearch& search,
+                                const ForceConfig& config);
+
+}  // namespace sph::physics
