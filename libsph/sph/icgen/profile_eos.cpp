@@ -38,7 +38,8 @@ std::function<double(double P, double T)> adiabat_from_cold_curve(
     const double rho = density(P, T);
     const double u = u_cold(rho) + c_v * T;
     const double drho = 1e-6 * rho;
-    const double du_cold = (u_cold(rho + drho) - u_cold(rho - drho)) / (2.0 * drho);
+    // u_cold is the T = 0 isentrope: du_cold/drho = P(rho, u_cold)/rho^2 exactly.
+    const double du_cold = pressure(rho, u_cold(rho)) / (rho * rho);
     const double p = pressure(rho, u);
     const double dP_drho_u = (pressure(rho + drho, u) - pressure(rho - drho, u)) / (2.0 * drho);
     const double du = 1e-6 * std::max(std::abs(u), 1.0);

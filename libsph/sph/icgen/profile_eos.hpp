@@ -36,8 +36,10 @@ LayerEos polytrope_eos(double K, double n, int material_id = 901, std::string na
 ///   c_v dT/drho = P(rho, u)/rho^2 - du_cold/drho,
 /// and dT/dP = (dT/drho) / (dP/drho)_s with (dP/drho)_s = dP/drho|_u + (P/rho^2) dP/du|_rho
 /// (the square of the sound speed). `pressure(rho, u)` and `u_cold(rho)` come from the EOS;
-/// the derivatives are taken here by central differences (relative step 1e-6, error ~1e-12
-/// relative, well below the ODE tolerance). `density(P, T)` must be the layer's density.
+/// du_cold/drho = P(rho, u_cold)/rho^2 (the cold curve is the T = 0 isentrope), so c_v dT/drho
+/// is the thermal pressure over rho^2; the partials of P are central differences (relative
+/// step 1e-6, error ~1e-12 relative, below the ODE tolerance). `density(P, T)` must be the
+/// layer's density.
 std::function<double(double P, double T)> adiabat_from_cold_curve(
     std::function<double(double rho, double u)> pressure, std::function<double(double rho)> u_cold,
     double c_v, std::function<double(double P, double T)> density);

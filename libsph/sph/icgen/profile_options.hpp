@@ -1,0 +1,39 @@
+#pragma once
+// The profile options of the icgen command line (PRODUCT.md), shared by `icgen profile` and
+// `icgen body <profile options>`:
+//   --mass M --mass-unit earth|kg | --radius R --radius-unit km|m|earth
+//   --layer MATERIAL[:MASS_FRACTION[:THERMAL]] (repeated, innermost first)
+//   --surface-pressure Pa  --surface-temperature K  --thermal isothermal|power=A|adiabatic
+//   --profile-rows N  --tolerance X
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sph/icgen/profile.hpp"
+
+namespace sph::icgen {
+
+struct ProfileOptions {
+  std::optional<double> mass;
+  std::string mass_unit = "earth";
+  std::optional<double> radius;
+  std::string radius_unit = "km";
+  std::vector<std::string> layers;
+  double surface_pressure = 1.0e5;
+  double surface_temperature = 300.0;
+  std::string thermal = "isothermal";
+  int rows = 1000;
+  double tolerance = 1.0e-6;
+
+  /// The solver's spec with real materials (profile_materials.hpp). Throws InputError naming
+  /// the option and its value for bad input (unknown material, fractions, negative mass, a
+  /// bad thermal spec, ...).
+  ProfileSpec spec() const;
+};
+
+/// Add the options to `cmd`, bound to `options` (which must outlive the parse). Unit names
+/// are checked by CLI11 (a parse error: exit 2); --mass and --radius exclude each other.
+void add_profile_options(CLI::App& cmd, ProfileOptions& options);
+
+}  // namespace sph::icgen

@@ -1,0 +1,23 @@
+#pragma once
+// A profile as text: the CSV table and the JSON summary of `icgen profile` (PRODUCT.md,
+// "Output formats": column and key names are a contract; columns and keys may be added at the
+// end, never renamed).
+#include <string>
+
+#include "sph/icgen/profile.hpp"
+
+namespace sph::icgen {
+
+/// Header `r,m_enc,rho,P,T,u,material_id`, then one row per profile point, centre first, SI,
+/// 15 significant digits (the contract asks for at least 10).
+std::string profile_csv(const Profile& profile);
+
+/// JSON object with the contract keys mass, radius, layer_radii, P_center, rho_center,
+/// T_center, P_boundaries (pressure at each layer's outer radius, innermost first),
+/// moment_of_inertia_factor, tolerance (the requested |m(0)|/M), and after them:
+/// T_boundaries, centre_mass_residual (achieved |m(0)|/M), ode_relative_tolerance,
+/// ode_absolute_tolerance, root_iterations, surface_pressure, surface_temperature, rows, and
+/// layers [{material, material_id, mass_fraction, thermal, outer_radius}]. SI, 17 digits.
+std::string profile_summary_json(const Profile& profile, const ProfileSpec& spec);
+
+}  // namespace sph::icgen
