@@ -52,8 +52,9 @@ inline EosState evaluate_state(const Material& m, double rho, double u) {
       return s;
     }
     case EosKind::table: {
-      const auto v = m.table->interpolate(rho, u);
-      return {v.P, v.c};
+      EosState s;
+      m.table->pressure_sound_speed(rho, u, s.P, s.c);
+      return s;
     }
   }
   return {0.0, 0.0};

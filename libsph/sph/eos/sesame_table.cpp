@@ -213,22 +213,45 @@ SesameTable read_sesame_table(const std::string& path) {
   return t;
 }
 
-SesameTable::Values SesameTable::interpolate(double rho, double u_q) const {
-  int i, j1, j2;
+namespace {
+// The bilinear stencil of (rho, u): cells a, a+1 in the lower density's column and b, b+1 in
+// the upper one, with weights.
+struct Stencil {
+  std::size_t a, b;
+  int j1, j2;
   double w, w1, w2;
-  locate(log_rho.data(), num_rho, std::log(rho), i, w);
+};
+inline Stencil stencil(const SesameTable& t, double rho, double u_q) {
+  Stencil st;
+  int i;
+  locate(t.log_rho.data(), t.num_rho, std::log(rho), i, st.w);
   const double lu = u_q > 0 ? std::log(u_q) : -INFINITY;
-  const std::size_t k1 = static_cast<std::size_t>(i) * static_cast<std::size_t>(num_T);
-  const std::size_t k2 = k1 + static_cast<std::size_t>(num_T);
-  locate(log_u.data() + k1, num_T, lu, j1, w1);
-  locate(log_u.data() + k2, num_T, lu, j2, w2);
-  const std::size_t a = k1 + static_cast<std::size_t>(j1), b = k2 + static_cast<std::size_t>(j2);
-  auto mix = [&](const std::vector<double>& f) {
-    return (1 - w) * ((1 - w1) * f[a] + w1 * f[a + 1]) + w * ((1 - w2) * f[b] + w2 * f[b + 1]);
-  };
-  const double Tq = (1 - w) * ((1 - w1) * T[static_cast<std::size_t>(j1)] + w1 * T[static_cast<std::size_t>(j1 + 1)]) +
-                    w * ((1 - w2) * T[static_cast<std::size_t>(j2)] + w2 * T[static_cast<std::size_t>(j2 + 1)]);
-  return {mix(P), mix(c), Tq, mix(s)};
+  const std::size_t k1 = static_cast<std::size_t>(i) * static_cast<std::size_t>(t.num_T);
+  const std::size_t k2 = k1 + static_cast<std::size_t>(t.num_T);
+  locate(t.log_u.data() + k1, t.num_T, lu, st.j1, st.w1);
+  locate(t.log_u.data() + k2, t.num_T, lu, st.j2, st.w2);
+  st.a = k1 + static_cast<std::size_t>(st.j1);
+  st.b = k2 + static_cast<std::size_t>(st.j2);
+  return st;
+}
+inline double mix(const Stencil& s, const double* f) {
+  return (1 - s.w) * ((1 - s.w1) * f[s.a] + s.w1 * f[s.a + 1]) +
+         s.w * ((1 - s.w2) * f[s.b] + s.w2 * f[s.b + 1]);
+}
+}  // namespace
+
+SesameTable::Values SesameTable::interpolate(double rho, double u_q) const {
+  const Stencil st = stencil(*this, rho, u_q);
+  const auto j1 = static_cast<std::size_t>(st.j1), j2 = static_cast<std::size_t>(st.j2);
+  const double Tq = (1 - st.w) * ((1 - st.w1) * T[j1] + st.w1 * T[j1 + 1]) +
+                    st.w * ((1 - st.w2) * T[j2] + st.w2 * T[j2 + 1]);
+  return {mix(st, P.data()), mix(st, c.data()), Tq, mix(st, s.data())};
+}
+
+void SesameTable::pressure_sound_speed(double rho, double u_q, double& P_out, double& c_out) const {
+  const Stencil st = stencil(*this, rho, u_q);
+  P_out = mix(st, P.data());
+  c_out = mix(st, c.data());
 }
 
 bool SesameTable::in_table(double rho, double u_q) const {

@@ -47,6 +47,8 @@ struct SesameTable {
     double P, c, T, s;
   };
   Values interpolate(double rho, double u) const;
+  /// P and c only (the hot path: skips T and s).
+  void pressure_sound_speed(double rho, double u, double& P_out, double& c_out) const;
   /// True if (rho, u) lies inside the table (no clamping).
   bool in_table(double rho, double u) const;
   /// u(rho, T): bilinear in (ln rho, T) from the table's grid, clamped at the edges.
