@@ -1,0 +1,59 @@
+// analyze clumps SNAP [--link 1.0] [--absolute-link L] [--format tsv|json] [--write-ids out.h5]
+// Friends-of-friends clumps (sph/analysis/clumps.hpp, pair rule in fof.hpp).
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "sph/analysis/clumps.hpp"
+#include "sph/app/subcommands.hpp"
+#include "sph/io/snapshot.hpp"
+#include "sph/io/streams.hpp"
+
+namespace {
+
+struct Options {
+  std::string input, format = "tsv", write_ids;
+  double link = 1.0;
+  std::optional<double> absolute;
+  std::size_t min_particles = 2;
+};
+
+sph::app::Subcommand clumps_command("analyze", [](CLI::App& parent) {
+  auto* cmd = parent.add_subcommand(
+      "clumps", "friends-of-friends clumps: i, j linked if |r_ij| < b (h_i + h_j)/2 (b = --link, "
+                "default 1.0) or |r_ij| < --absolute-link; table largest first");
+  auto o = std::make_shared<Options>();
+  cmd->add_option("snapshot", o->input, "snapshot (.h5/.hdf5), '-' = standard input")->required();
+  cmd->add_option("--link", o->link, "linking factor b in units of (h_i + h_j)/2")
+      ->capture_default_str();
+  cmd->add_option("--absolute-link", o->absolute, "linking length in metres (overrides --link)");
+  cmd->add_option("--min-particles", o->min_particles,
+                  "smallest clump listed; smaller ones count as unbound mass")
+      ->capture_default_str();
+  cmd->add_option("--format", o->format, "tsv or json")
+      ->check(CLI::IsMember({"tsv", "json"}))
+      ->capture_default_str();
+  cmd->add_option("--write-ids", o->write_ids,
+                  "write the snapshot with ClumpIDs (1 = largest, 0 = none) to this file");
+  cmd->callback([o] {
+    sph::io::ReadOptions read;
+    read.required = {sph::Field::position, sph::Field::mass};
+    if (!o->absolute) read.required.push_back(sph::Field::smoothing_length);
+    sph::io::Snapshot snap = sph::io::read_snapshot(o->input, read);
+    sph::analysis::LinkRule rule;
+    rule.b = o->link;
+    rule.absolute = o->absolute;
+    const auto cat = sph::analysis::find_clumps(snap.particles, rule, o->min_particles);
+    if (!o->write_ids.empty()) {
+      snap.particles.require(sph::Field::clump_id);
+      auto ids = snap.particles.integer(sph::Field::clump_id);
+      std::copy(cat.clump_id.begin(), cat.clump_id.end(), ids.begin());
+      sph::io::write_snapshot(o->write_ids, snap, {sph::Field::clump_id});
+    }
+    sph::io::write_standard_output(o->format == "json" ? sph::analysis::format_json(cat.table)
+                                                       : sph::analysis::format_tsv(cat.table));
+  });
+});
+
+}  // namespace

@@ -1,0 +1,144 @@
+#include "sph/analysis/group_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "sph/core/constants.hpp"
+
+namespace sph::analysis {
+
+namespace {
+
+std::string num(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (std::isnan(v)) return "nan";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return buf;
+}
+std::string json_num(double v) { return std::isfinite(v) ? num(v) : "null"; }
+
+}  // namespace
+
+GroupSummary summarise_group(const Particles& particles, std::span<const std::uint32_t> members,
+                             bool spin) {
+  GroupSummary g;
+  g.n_particles = members.size();
+  const auto m = particles.real(Field::mass);
+  const auto x = particles.vec(Field::position);
+  const bool has_v = particles.has(Field::velocity);
+  const bool has_mat = particles.has(Field::material_id);
+  double mx[3] = {0, 0, 0}, mv[3] = {0, 0, 0};
+  for (std::uint32_t i : members) {
+    g.mass += m[i];
+    for (int c = 0; c < 3; ++c) {
+      mx[c] += m[i] * x[c][i];
+      if (has_v) mv[c] += m[i] * particles.vec(Field::velocity)[c][i];
+    }
+    if (has_mat) g.material_mass[particles.integer(Field::material_id)[i]] += m[i];
+  }
+  if (g.mass > 0)
+    for (int c = 0; c < 3; ++c) {
+      g.com[static_cast<std::size_t>(c)] = mx[c] / g.mass;
+      g.velocity[static_cast<std::size_t>(c)] = mv[c] / g.mass;
+    }
+  if (spin && has_v) {
+    // L = sum m (r - R) x (v - V); I about the unit axis n of L: sum m |d - (d.n) n|^2.
+    const auto v = particles.vec(Field::velocity);
+    std::array<double, 3> L{0, 0, 0};
+    for (std::uint32_t i : members) {
+      const double d[3] = {x.x[i] - g.com[0], x.y[i] - g.com[1], x.z[i] - g.com[2]};
+      const double u[3] = {v.x[i] - g.velocity[0], v.y[i] - g.velocity[1],
+                           v.z[i] - g.velocity[2]};
+      L[0] += m[i] * (d[1] * u[2] - d[2] * u[1]);
+      L[1] += m[i] * (d[2] * u[0] - d[0] * u[2]);
+      L[2] += m[i] * (d[0] * u[1] - d[1] * u[0]);
+    }
+    const double Lmag = std::sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]);
+    double period = std::numeric_limits<double>::infinity();
+    if (Lmag > 0) {
+      const double n[3] = {L[0] / Lmag, L[1] / Lmag, L[2] / Lmag};
+      double I = 0;
+      for (std::uint32_t i : members) {
+        const double d[3] = {x.x[i] - g.com[0], x.y[i] - g.com[1], x.z[i] - g.com[2]};
+        const double dn = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
+        I += m[i] * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - dn * dn);
+      }
+      period = 2 * constants::pi * I / Lmag;
+    }
+    g.angular_momentum = L;
+    g.spin_period = period;
+  }
+  return g;
+}
+
+std::vector<std::int64_t> materials_present(const Particles& particles) {
+  if (!particles.has(Field::material_id)) return {};
+  const auto id = particles.integer(Field::material_id);
+  std::set<std::int64_t> s(id.begin(), id.end());
+  return {s.begin(), s.end()};
+}
+
+std::string format_tsv(const GroupTable& t) {
+  std::ostringstream s;
+  s << "id\tn_particles\tmass\tmass_fraction\tx\ty\tz\tvx\tvy\tvz";
+  for (auto id : t.materials) s << "\tmass_" << id;
+  const bool spin = t.kind == "remnants";
+  if (spin) s << "\tspin_period\tL_x\tL_y\tL_z";
+  s << "\n";
+  for (const auto& g : t.groups) {
+    s << g.id << '\t' << g.n_particles << '\t' << num(g.mass) << '\t' << num(g.mass_fraction);
+    for (double c : g.com) s << '\t' << num(c);
+    for (double c : g.velocity) s << '\t' << num(c);
+    for (auto id : t.materials) {
+      auto it = g.material_mass.find(id);
+      s << '\t' << num(it == g.material_mass.end() ? 0.0 : it->second);
+    }
+    if (spin) {
+      s << '\t' << num(g.spin_period.value_or(std::nan("")));
+      for (int c = 0; c < 3; ++c)
+        s << '\t' << num(g.angular_momentum ? (*g.angular_momentum)[static_cast<std::size_t>(c)]
+                                            : std::nan(""));
+    }
+    s << "\n";
+  }
+  return s.str();
+}
+
+std::string format_json(const GroupTable& t) {
+  std::ostringstream s;
+  s << "{\"total_mass\": " << json_num(t.total_mass)
+    << ", \"unbound_mass\": " << json_num(t.unbound_mass);
+  for (const auto& [k, v] : t.extra_totals) s << ", \"" << k << "\": " << json_num(v);
+  s << ", \"" << t.kind << "\": [";
+  const bool spin = t.kind == "remnants";
+  for (std::size_t k = 0; k < t.groups.size(); ++k) {
+    const auto& g = t.groups[k];
+    s << (k ? ",\n  " : "\n  ") << "{\"id\": " << g.id << ", \"n_particles\": " << g.n_particles
+      << ", \"mass\": " << json_num(g.mass) << ", \"mass_fraction\": " << json_num(g.mass_fraction)
+      << ", \"x\": " << json_num(g.com[0]) << ", \"y\": " << json_num(g.com[1])
+      << ", \"z\": " << json_num(g.com[2]) << ", \"vx\": " << json_num(g.velocity[0])
+      << ", \"vy\": " << json_num(g.velocity[1]) << ", \"vz\": " << json_num(g.velocity[2]);
+    for (auto id : t.materials) {
+      auto it = g.material_mass.find(id);
+      s << ", \"mass_" << id << "\": " << json_num(it == g.material_mass.end() ? 0.0 : it->second);
+    }
+    if (spin) {
+      s << ", \"spin_period\": " << json_num(g.spin_period.value_or(std::nan("")));
+      const char* names[3] = {"L_x", "L_y", "L_z"};
+      for (int c = 0; c < 3; ++c)
+        s << ", \"" << names[c] << "\": "
+          << json_num(g.angular_momentum ? (*g.angular_momentum)[static_cast<std::size_t>(c)]
+                                         : std::nan(""));
+    }
+    s << "}";
+  }
+  s << (t.groups.empty() ? "]}\n" : "\n]}\n");
+  return s.str();
+}
+
+}  // namespace sph::analysis
