@@ -51,7 +51,7 @@ constexpr double ode_rel = 1e-10;
 constexpr double ode_abs = 1e-12;
 /// Where the inward integration stops, as a fraction of the radius (see the header note).
 constexpr double centre_fraction = 1e-4;
-/// Give up on a trial (R, M) when the pressure passes this many G M^2 / R^4 with mass still
+/// Give up on a trial (R, M) when the pressure passes this many P_s + G M^2 / R^4 with mass still
 /// inside: that is the 1/r blow-up of dP/dr = -G m(0) rho / r^2 near an overfull centre, and
 /// the residual is then surely > 0. Hydrostatic bodies have P_c = (3/8pi) G M^2/R^4 (uniform)
 /// to 11 G M^2/R^4 (n = 3 polytrope; Chandrasekhar 1939, table 4), far below; the cap keeps
@@ -261,6 +261,7 @@ State Sweep::henon_to_mass(const LayerContext& ctx, double r0, const State& y0, 
       gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, dmu / 16.0, ode_abs, ode_rel));
   double mu = y0[iM];
   double z[NY] = {r0 / R_, y0[iLnP], y0[iLnT], y0[iI]};
+  error = nullptr;
   const int status = gsl_odeiv2_driver_apply(d.get(), &mu, m_target, z);
   if (status != GSL_SUCCESS) rethrow(status, "boundary location", r0);
   r_out = z[0] * R_;
@@ -283,6 +284,7 @@ Sweep::LayerEnd Sweep::integrate_layer(const LayerContext& ctx, double r_top, co
     if (n > max_steps) rethrow(GSL_EMAXITER, "integration (too many steps)", r);
     const double r_prev = r;
     const State y_prev = y;
+    error = nullptr;  // keep only the error of the last failure for the message
     const int status =
         gsl_odeiv2_evolve_apply(evolve.get(), control.get(), step.get(), &sys, &r, r_stop, &h,
                                 y.data());
@@ -293,7 +295,8 @@ Sweep::LayerEnd Sweep::integrate_layer(const LayerContext& ctx, double r_top, co
       return {r_b, y_b, true, false};
     }
     // Far too much mass left for the space inside r: stop, the residual is surely > 0.
-    if (std::exp(y[iLnP]) > hopeless_pressure * G_ * M_ * M_ / (R_ * R_ * R_ * R_))
+    if (std::exp(y[iLnP]) >
+        hopeless_pressure * (spec_.surface_pressure + G_ * M_ * M_ / (R_ * R_ * R_ * R_)))
       return {r, y, false, true};
   }
   return {r, y, false, false};
@@ -317,6 +320,7 @@ void Sweep::sample_layer(const LayerContext& ctx, double r_top, const State& y_t
   for (int j = 1; j < n; ++j) {
     const double rj = r_top - (r_top - r_end) * j / n;
     if (rj <= r_bottom) break;
+    error = nullptr;
     const int status = gsl_odeiv2_driver_apply(d.get(), &r, rj, y.data());
     if (status != GSL_SUCCESS) rethrow(status, "sampling", r);
     out.points.push_back(point(ctx, rj, y, k));
