@@ -54,65 +54,12 @@ void NeighbourSearch::update_support(std::span<const double> h, double support_f
 }
 
 void NeighbourSearch::make_groups() {
-  const auto& nodes = tree_.nodes();
-  groups_.clear();
-  if (nodes.empty()) return;
   if (group_size_ == 0) {
-    for (const auto l : tree_.leaves()) groups_.push_back(nodes[l]);
-    return;
+    groups_.clear();
+    for (const auto l : tree_.leaves()) groups_.push_back(tree_.nodes()[l]);
+  } else {
+    groups_ = group_nodes(tree_, group_size_);
   }
-  // Groups are whole subtrees of at most group_size particles; small consecutive siblings are
-  // merged up to group_size. Octree nodes' occupancy varies eightfold from level to level, so
-  // leaves alone make groups of very uneven size; plain Morton chunks would be worse, since the
-  // Z curve jumps across cells and a chunk straddling a jump gets a huge box. Merged siblings
-  // stay inside their parent's box.
-  const std::uint32_t gmax = group_size_;
-  auto emit = [&](std::uint32_t a, std::uint32_t b) {  // children a..b-1, consecutive
-    Node g = nodes[a];
-    g.last = nodes[b - 1].last;
-    g.child = g.nchild = 0;
-    for (std::uint32_t k = a + 1; k < b; ++k) {
-      for (int c = 0; c < 3; ++c) {
-        g.lo[c] = std::min(g.lo[c], nodes[k].lo[c]);
-        g.hi[c] = std::max(g.hi[c], nodes[k].hi[c]);
-      }
-      g.h_max = std::max(g.h_max, nodes[k].h_max);
-    }
-    groups_.push_back(g);
-  };
-  std::vector<std::uint32_t> stack{0};
-  if (nodes[0].count() <= gmax || nodes[0].leaf()) {
-    emit(0, 1);
-    return;
-  }
-  while (!stack.empty()) {
-    const Node& nd = nodes[stack.back()];
-    stack.pop_back();
-    // Children in order: runs of consecutive small ones become groups, big ones are split.
-    std::uint32_t run_start = nd.child, run_count = 0;
-    std::vector<std::uint32_t> big;
-    for (std::uint32_t ch = nd.child; ch < nd.child + nd.nchild; ++ch) {
-      const Node& cn = nodes[ch];
-      const bool small = cn.count() <= gmax || cn.leaf();
-      if (!small || run_count + cn.count() > gmax) {
-        if (run_count > 0) emit(run_start, ch);
-        run_count = 0;
-        run_start = ch;
-      }
-      if (small) {
-        if (run_count == 0) run_start = ch;
-        run_count += cn.count();
-      } else {
-        big.push_back(ch);
-        run_start = ch + 1;
-      }
-    }
-    if (run_count > 0) emit(run_start, nd.child + nd.nchild);
-    for (auto it = big.rbegin(); it != big.rend(); ++it) stack.push_back(*it);
-  }
-  // Groups are not found in particle order; sort them.
-  std::sort(groups_.begin(), groups_.end(),
-            [](const Node& a, const Node& b) { return a.first < b.first; });
 }
 
 void NeighbourSearch::check_periodic() const {

@@ -66,4 +66,9 @@ class Octree {
   bool sorted_ = true;
 };
 
+/// Walk groups: whole subtrees of at most `group_size` particles, with runs of small
+/// consecutive siblings merged up to `group_size`; in particle order, partitioning the
+/// particles. Each carries its tight box and h_max (child/nchild are 0).
+std::vector<Node> group_nodes(const Octree& tree, std::uint32_t group_size);
+
 }  // namespace sph::tree
