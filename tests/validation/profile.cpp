@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "sph/core/constants.hpp"
@@ -70,6 +71,11 @@ TEST(Profile, UniformIncompressibleSphere) {
   EXPECT_LT(worst, 1e-5);
   EXPECT_LE(p.centre_mass_residual, 1e-6);
   EXPECT_LT(mass_conservation_error(p), 1e-6);
+  std::printf("measured: uniform: dR/R = %.1e, dP_c/P_c = %.1e, max dP/P_c = %.1e, dI = %.1e, "
+              "mass %.1e, |m(0)|/M = %.1e\n",
+              rel(p.radius, R), rel(p.P_center, Pc), worst,
+              rel(p.moment_of_inertia_factor, 0.4), mass_conservation_error(p),
+              p.centre_mass_residual);
   EXPECT_GE(p.points.size(), 300u);
   EXPECT_DOUBLE_EQ(p.points.front().r, 0.0);
   EXPECT_DOUBLE_EQ(p.points.back().r, p.radius);
@@ -112,6 +118,11 @@ TEST(Profile, PolytropeN1MatchesLaneEmden) {
   EXPECT_LT(mass_conservation_error(p), 1e-6);
   // I/(M R^2) of the n = 1 polytrope: 2/3 - 4/pi^2 (integral of rho r^4 with sin(xi)/xi).
   EXPECT_LT(rel(p.moment_of_inertia_factor, 2.0 / 3.0 - 4.0 / (pi * pi)), 1e-5);
+  std::printf("measured: n=1 polytrope: dR/R = %.1e, drho_c = %.1e, dP_c = %.1e, max drho/rho_c "
+              "= %.1e, dI = %.1e, mass %.1e\n",
+              rel(p.radius, R), rel(p.rho_center, rho_c), rel(p.P_center, K * rho_c * rho_c),
+              worst, rel(p.moment_of_inertia_factor, 2.0 / 3.0 - 4.0 / (pi * pi)),
+              mass_conservation_error(p));
 }
 
 TEST(Profile, TwoLayerIncompressible) {
@@ -143,6 +154,10 @@ TEST(Profile, TwoLayerIncompressible) {
   for (const auto& q : p.points) worst = std::max(worst, std::abs(q.P - P_exact(q.r)) / p.P_center);
   EXPECT_LT(worst, 1e-5);
   EXPECT_LT(mass_conservation_error(p), 1e-6);
+  std::printf("measured: two-layer: dR/R = %.1e, dr1/r1 = %.1e, dP_c = %.1e, dP_cmb = %.1e, "
+              "max dP/P_c = %.1e, mass %.1e\n",
+              rel(p.radius, R), rel(p.layer_radii[0], r1), rel(p.P_center, P_exact(0)),
+              rel(p.P_boundaries[0], P_exact(r1)), worst, mass_conservation_error(p));
   // Both sides of the density jump, at the same radius, with P and T continuous.
   int jumps = 0;
   for (std::size_t i = 1; i < p.points.size(); ++i) {
@@ -167,6 +182,12 @@ TEST(Profile, TwoLayerIncompressible) {
   EXPECT_EQ(p.at(r1, 1).rho, rho2);
   EXPECT_LT(rel(p.radius_enclosing(f1 * M), r1), 1e-6);
   EXPECT_LT(rel(p.at(0.5 * R).P, P_exact(0.5 * R)), 1e-5);
+  // m(r) between rows: interpolated in r^3, exact for uniform layers (to the ODE's 1e-10).
+  const double r_mid = 0.8 * R;  // in the mantle (r1 ~ 0.49 R)
+  EXPECT_LT(rel(p.at(r_mid).m, f1 * M + 4 * pi / 3 * rho2 * (r_mid * r_mid * r_mid - r1 * r1 * r1)),
+            1e-8);
+  const double r_in = 0.013 * r1;
+  EXPECT_LT(rel(p.at(r_in).m, 4 * pi / 3 * rho1 * r_in * r_in * r_in), 1e-8);
 }
 
 TEST(Profile, PowerLawTemperatureFixedAtLayerTop) {

@@ -546,11 +546,13 @@ int Profile::layer_at(double r) const {
 ProfilePoint Profile::at(double r, int layer) const {
   r = std::clamp(r, 0.0, radius);
   if (layer < 0) layer = layer_at(r);
-  // The rows of `layer`: a contiguous run, centre first.
-  auto first = std::find_if(points.begin(), points.end(),
-                            [layer](const ProfilePoint& p) { return p.layer == layer; });
-  auto last = std::find_if(first, points.end(),
-                           [layer](const ProfilePoint& p) { return p.layer != layer; });
+  // The rows of `layer`: a contiguous run, centre first (layer indices never decrease along
+  // the rows), found by binary search: icgen body asks once per particle.
+  struct ByLayer {
+    bool operator()(const ProfilePoint& p, int k) const { return p.layer < k; }
+    bool operator()(int k, const ProfilePoint& p) const { return k < p.layer; }
+  };
+  const auto [first, last] = std::equal_range(points.begin(), points.end(), layer, ByLayer{});
   if (first == last) throw InputError("profile", "no rows for layer " + std::to_string(layer));
   if (r <= first->r) return *first;
   if (r >= (last - 1)->r) return *(last - 1);
@@ -560,7 +562,10 @@ ProfilePoint Profile::at(double r, int layer) const {
   const double w = (r - lo->r) / (hi->r - lo->r);
   ProfilePoint p = *lo;
   p.r = r;
-  p.m = lo->m + w * (hi->m - lo->m);
+  // m in r^3: exact for a shell of uniform density (linear in r is off by ~dr/r near the
+  // centre).
+  const double r3 = r * r * r, lo3 = lo->r * lo->r * lo->r, hi3 = hi->r * hi->r * hi->r;
+  p.m = lo->m + (r3 - lo3) / (hi3 - lo3) * (hi->m - lo->m);
   p.rho = lo->rho + w * (hi->rho - lo->rho);
   p.P = lo->P + w * (hi->P - lo->P);
   p.T = lo->T + w * (hi->T - lo->T);

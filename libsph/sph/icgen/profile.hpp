@@ -66,8 +66,9 @@ struct Profile {
   /// the outermost).
   int layer_at(double r) const;
   /// The profile at radius r, linearly interpolated between rows of one layer (never across
-  /// a density jump); `layer` < 0 picks layer_at(r), else the given layer's side of a
-  /// boundary. r is clamped to [0, radius].
+  /// a density jump; m linear in r^3, exact for a uniform shell). `layer` < 0 picks
+  /// layer_at(r), else the given layer's side of a boundary. r is clamped to [0, radius].
+  /// O(log rows).
   ProfilePoint at(double r, int layer = -1) const;
   /// The radius enclosing mass m (0 <= m <= mass), interpolated linearly in r^3 (exact for
   /// uniform density).
