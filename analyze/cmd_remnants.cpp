@@ -1,0 +1,79 @@
+// analyze remnants SNAP [--format tsv|json]: bound-mass iteration (sph/analysis/remnants.hpp).
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "sph/analysis/remnants.hpp"
+#include "sph/app/program.hpp"
+#include "sph/app/subcommands.hpp"
+#include "sph/io/snapshot.hpp"
+#include "sph/io/streams.hpp"
+
+namespace {
+
+struct Options {
+  std::string input, format = "tsv", criterion = "energy", write_ids;
+  sph::analysis::RemnantOptions r;
+  bool no_merge = false;
+};
+
+sph::app::Subcommand remnants_command("analyze", [](CLI::App& parent) {
+  auto* cmd = parent.add_subcommand(
+      "remnants",
+      "bound remnants: seed with the largest FoF clump, keep particles with negative energy "
+      "relative to the remnant, repeat until the membership does not change; then the next");
+  auto o = std::make_shared<Options>();
+  cmd->add_option("snapshot", o->input, "snapshot (.h5/.hdf5), '-' = standard input")->required();
+  cmd->add_option("--format", o->format, "tsv or json")
+      ->check(CLI::IsMember({"tsv", "json"}))
+      ->capture_default_str();
+  cmd->add_option("--G", o->r.G, "gravitational constant (SI default 6.67430e-11, CODATA 2018)")
+      ->capture_default_str();
+  cmd->add_option("--link", o->r.link.b, "FoF linking factor for the seed clumps")
+      ->capture_default_str();
+  cmd->add_option("--criterion", o->criterion,
+                  "energy (kinetic in the remnant frame + members' potential < 0) or miluphcuda "
+                  "(speed below the two-body escape speed)")
+      ->check(CLI::IsMember({"energy", "miluphcuda"}))
+      ->capture_default_str();
+  cmd->add_option("--direct-limit", o->r.direct_limit,
+                  "direct-sum potentials up to this many particles, else the monopole")
+      ->capture_default_str();
+  cmd->add_option("--min-particles", o->r.min_particles, "smallest remnant")
+      ->capture_default_str();
+  cmd->add_option("--max-remnants", o->r.max_remnants, "stop after this many remnants")
+      ->capture_default_str();
+  cmd->add_option("--max-iterations", o->r.max_iterations, "per remnant")->capture_default_str();
+  cmd->add_flag("--no-merge", o->no_merge,
+                "keep a remnant that is bound to a larger one as a pair of point masses apart");
+  cmd->add_option("--write-ids", o->write_ids,
+                  "write the snapshot with RemnantIDs (1 = largest, 0 = none) to this file");
+  cmd->callback([o] {
+    sph::io::ReadOptions read;
+    read.required = {sph::Field::position, sph::Field::velocity, sph::Field::mass,
+                     sph::Field::smoothing_length};
+    sph::io::Snapshot snap = sph::io::read_snapshot(o->input, read);
+    o->r.merge_bound = !o->no_merge;
+    o->r.criterion = o->criterion == "miluphcuda" ? sph::analysis::BoundCriterion::miluphcuda
+                                                  : sph::analysis::BoundCriterion::energy;
+    const auto res = sph::analysis::find_remnants(snap.particles, o->r);
+    if (!res.converged)
+      sph::app::warn("analyze", o->input + ": bound-mass iteration did not converge in " +
+                                    std::to_string(o->r.max_iterations) +
+                                    " iterations; the last membership is reported");
+    if (!o->write_ids.empty()) {
+      snap.particles.require(sph::Field::remnant_id);
+      auto ids = snap.particles.integer(sph::Field::remnant_id);
+      std::copy(res.remnant_id.begin(), res.remnant_id.end(), ids.begin());
+      sph::io::write_snapshot(o->write_ids, snap, {sph::Field::remnant_id});
+    }
+    if (o->format == "tsv")
+      std::cerr << "analyze: remnants: total_mass " << res.table.total_mass << " unbound_mass "
+                << res.table.unbound_mass << " escaping_mass "
+                << res.table.extra_totals.front().second << " kg\n";
+    sph::io::write_standard_output(o->format == "json" ? sph::analysis::format_json(res.table)
+                                                       : sph::analysis::format_tsv(res.table));
+  });
+});
+
+}  // namespace

@@ -1,0 +1,61 @@
+#pragma once
+// `analyze remnants`: gravitationally bound remnants by bound-mass iteration, as miluphcuda's
+// aggregates (VALIDATION.md "Impact outcomes"; Schaefer et al. 2016) and the usual giant-impact
+// analyses (e.g. Marcus et al. 2009, Carter et al. 2018):
+//  1. Seed with the most massive friends-of-friends clump among the particles not yet in a
+//     remnant (clumps.hpp, same link rule as `analyze clumps`).
+//  2. From the members, take the mass M, centre of mass R and velocity V.
+//  3. Every remaining particle i is a member iff it is bound to the remnant:
+//       energy (default):  e_i = |v_i - V|^2 / 2 + phi_members(x_i) < 0, phi from the members
+//                          without i (remnant_potential.hpp: direct sum up to
+//                          direct_limit particles, else the monopole about R);
+//       miluphcuda:        |v_i - V| < sqrt(2 G (M_-i + m_i) / |x_i - R|), the two-body escape
+//                          speed with M_-i the members' mass without i.
+//  4. Repeat 2-3 until the membership does not change (convergence: the member set is
+//     identical in two successive iterations), at most max_iterations (then the last set is
+//     kept and `converged` is false).
+//  5. Take the next remnant from what is left (back to 1), until max_remnants are found or no
+//     seed clump has min_particles remaining particles. A seed that keeps fewer than
+//     min_particles members is dropped.
+//  6. merge_bound: a remnant bound to an earlier (larger) one as a pair of point masses
+//     (mu |V_a - V_b|^2 / 2 - G M_a M_b / |R_a - R_b| < 0) joins it: the pair will meet again
+//     (graze-and-merge rather than hit-and-run).
+// Per remnant: mass, fraction of the total, count, mass per material, centre of mass, velocity,
+// spin angular momentum and spin period 2 pi I / |L|. unbound_mass is the mass in no remnant;
+// escaping_mass is the part of it with positive energy relative to all remnants together
+// (point mass M_b at their centre of mass), which leaves the system.
+#include <cstdint>
+#include <vector>
+
+#include "sph/analysis/fof.hpp"
+#include "sph/analysis/group_summary.hpp"
+#include "sph/analysis/remnant_potential.hpp"
+#include "sph/core/constants.hpp"
+
+namespace sph::analysis {
+
+enum class BoundCriterion { energy, miluphcuda };
+
+struct RemnantOptions {
+  double G = constants::G;
+  LinkRule link;                        ///< for the seed clumps
+  BoundCriterion criterion = BoundCriterion::energy;
+  std::size_t direct_limit = 20000;     ///< direct-sum potentials up to this many particles
+  std::size_t min_particles = 10;
+  std::size_t max_remnants = 10;
+  int max_iterations = 100;
+  bool merge_bound = true;
+};
+
+struct RemnantResult {
+  GroupTable table;                       ///< kind "remnants", extra total "escaping_mass"
+  std::vector<std::int64_t> remnant_id;   ///< per particle: 1 = most massive, 0 = none
+  std::vector<int> iterations;            ///< iterations each remnant took
+  bool converged = true;
+  PotentialMethod method = PotentialMethod::direct;
+};
+
+/// Needs Coordinates, Velocities, Masses and SmoothingLengths (for the seed clumps).
+RemnantResult find_remnants(const Particles& particles, const RemnantOptions& options = {});
+
+}  // namespace sph::analysis
