@@ -1,0 +1,140 @@
+// Self-gravity benchmark (sph/gravity/gravity.hpp): for 1e5 and 1e6 particles (a uniform
+// sphere, and a two-body set-up: spheres of mass 0.9 and 0.1 touching), theta in
+// {0.3, 0.5, 0.7, 0.9}: RMS relative acceleration error against direct summation on a random
+// sample of 1000 particles, interactions per particle, and time per particle (wall and CPU).
+// Wendland C2 softening with h from the mean density (eta 1.487). G = M = R = 1.
+// Usage: bench_gravity [max_n]   (default 1000000)
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <random>
+#include <utility>
+#include <vector>
+
+#include "sph/core/particles.hpp"
+#include "sph/core/sfc.hpp"
+#include "sph/gravity/gravity.hpp"
+#include "sph/gravity/softening.hpp"
+
+namespace {
+using sph::Field;
+using sph::Particles;
+using namespace sph::gravity;
+constexpr double pi = 3.14159265358979323846;
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+double cpu() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+Particles make(bool two_body, std::size_t n) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+  Particles p(n);
+  p.require(Field::position);
+  p.require(Field::mass);
+  p.require(Field::smoothing_length);
+  auto x = p.vec(Field::position);
+  auto m = p.real(Field::mass);
+  auto h = p.real(Field::smoothing_length);
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool second = two_body && u01(rng) < 0.1;
+    const double rad = second ? std::cbrt(0.1 / 0.9) : 1.0;  // equal densities
+    double a, b, c;
+    do a = u(rng), b = u(rng), c = u(rng);
+    while (a * a + b * b + c * c > 1);
+    x.x[i] = rad * a + (second ? 1.0 + rad : 0.0);
+    x.y[i] = rad * b;
+    x.z[i] = rad * c;
+    m[i] = 1.0 / static_cast<double>(n);
+    const double rho = (two_body ? 0.9 : 1.0) / (4.0 / 3.0 * pi);
+    h[i] = 1.487 * std::cbrt(m[i] / rho);
+  }
+  sph::sort_by_morton(p);
+  return p;
+}
+
+void run(bool two_body, std::size_t n) {
+  const Particles p = make(two_body, n);
+  const auto x = p.vec(Field::position);
+  const auto m = p.real(Field::mass);
+  const auto h = p.real(Field::smoothing_length);
+  // Direct reference on a sample (same softening: Wendland C2, pair support max(H_i, H_j)).
+  std::mt19937_64 rng(3);
+  std::vector<std::size_t> sample(std::min<std::size_t>(1000, n));
+  for (auto& s : sample) s = std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+  std::vector<std::array<double, 3>> ref(sample.size());
+  const auto ns = static_cast<std::int64_t>(sample.size());
+#pragma omp parallel for schedule(dynamic)
+  for (std::int64_t s = 0; s < ns; ++s) {
+    const std::size_t i = sample[static_cast<std::size_t>(s)];
+    const double Hi = gamma_wendland_c2 * h[i];
+    double ax = 0, ay = 0, az = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double dx = x.x[i] - x.x[j], dy = x.y[i] - x.y[j], dz = x.z[i] - x.z[j];
+      const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const auto t = wendland_c2_softening(r, std::max(Hi, gamma_wendland_c2 * h[j]));
+      ax -= m[j] * t.f * dx;
+      ay -= m[j] * t.f * dy;
+      az -= m[j] * t.f * dz;
+    }
+    ref[static_cast<std::size_t>(s)] = {ax, ay, az};
+  }
+  std::vector<double> ax(n), ay(n), az(n), pot(n);
+  for (const double theta : {0.3, 0.5, 0.7, 0.9}) {
+    GravityConfig cfg;
+    cfg.G = 1.0;
+    cfg.theta = theta;
+    const double t0 = now(), c0 = cpu();
+    const GravityResult r = compute_gravity(x, m, h, cfg, sph::Vec3Span{ax, ay, az}, pot);
+    const double wall = now() - t0, cputime = cpu() - c0;
+    double e2 = 0;
+    for (std::size_t s = 0; s < sample.size(); ++s) {
+      const std::size_t i = sample[s];
+      const auto& a = ref[s];
+      const double d0 = ax[i] - a[0], d1 = ay[i] - a[1], d2 = az[i] - a[2];
+      e2 += (d0 * d0 + d1 * d1 + d2 * d2) / (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    }
+    const double nn = static_cast<double>(n);
+    std::printf("%-9s %8zu %5.1f | %9.2e | %7.0f %7.0f | %7.3f %7.3f %7.3f | %8.2f %8.2f | %8.3g\n",
+                two_body ? "two-body" : "sphere", n, theta,
+                std::sqrt(e2 / static_cast<double>(sample.size())),
+                static_cast<double>(r.particle_interactions) / nn,
+                static_cast<double>(r.multipole_interactions) / nn, r.seconds_tree, r.seconds_walk,
+                wall, 1e6 * wall / nn, 1e6 * cputime / nn, nn / cputime);
+  }
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::size_t max_n = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 1000000;
+  std::printf("bench_gravity: %d threads, compiler %s\n", omp_get_max_threads(),
+#if defined(__clang__)
+              "clang " __clang_version__
+#else
+              "gcc " __VERSION__
+#endif
+  );
+  std::printf("RMS = RMS relative |a| error vs direct on 1000 random particles; ngb/mp = direct and\n"
+              "multipole interactions per particle; tree/walk/total in s (wall); us/p = wall and\n"
+              "CPU microseconds per particle; p/cs = particles per CPU-second\n");
+  std::printf("%-9s %8s %5s | %9s | %7s %7s | %7s %7s %7s | %8s %8s | %8s\n", "set-up", "N",
+              "theta", "RMS", "direct", "mp", "tree", "walk", "total", "us/p", "cpu us/p",
+              "p/cs");
+  for (const std::size_t n : {std::size_t{100000}, std::size_t{1000000}}) {
+    if (n > max_n) continue;
+    for (const bool two : {false, true}) run(two, n);
+  }
+  return 0;
+}
