@@ -57,7 +57,7 @@ TEST(AnalysisConservation, BadInputNamesTheFile) {
   std::ofstream(dir.file("diagnostics.tsv")).close();
   EXPECT_NE(message(dir.path().string()).find("is empty"), std::string::npos);
   std::ofstream(dir.file("diagnostics.tsv")) << "step\ttime\n0\t0\n";
-  EXPECT_NE(message(dir.path().string()).find("lacks the column 'dt'"), std::string::npos);
+  EXPECT_NE(message(dir.path().string()).find("lacks the column 'E_kin'"), std::string::npos);
   std::ofstream(dir.file("diagnostics.tsv")) << header << "0\t0\t0\tx\n";
   EXPECT_NE(message(dir.path().string()).find("line 2"), std::string::npos);
   EXPECT_NE(message(dir.file("nope")).find("nope"), std::string::npos);
