@@ -1,14 +1,21 @@
 // Hydrostatic profiles with the real materials (sph/eos Tillotson, via profile_materials.hpp).
 // Tolerances and their basis are stated per test.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include "sph/core/constants.hpp"
 #include "sph/eos/materials.hpp"
 #include "sph/icgen/profile.hpp"
+#include "sph/eos/sesame_table.hpp"
 #include "sph/icgen/profile_materials.hpp"
+#include "sph/icgen/profile_options.hpp"
 
 namespace {
 
@@ -143,6 +150,60 @@ TEST(ProfileMaterials, PowerLawKFixedAtLayerTop) {
   // The core is isothermal at the mantle's bottom temperature (T continuous).
   EXPECT_EQ(p.T_center, p.T_boundaries[0]);
   EXPECT_GT(p.T_center, 300.0);
+}
+
+TEST(ProfileMaterials, TabulatedMaterialThroughTheCommandLineOptions) {
+  // A SESAME-style table made from Tillotson granite (u = u_cold + c_v T, P from sph/eos),
+  // given as `--eos-table sesame_basalt=PATH` (ID 301 standing in for a tabulated material):
+  // the profile must match the Tillotson granite profile to the table's interpolation error.
+  // Grid: 321 densities log-spaced over [2000, 8000] kg/m^3 (h = ln 4 / 320 = 4.3e-3) and 161
+  // temperatures over [1, 1e4] K (h_T = 0.058 in ln T); bilinear error ~h^2/8 ~ 2e-6 in the
+  // smooth compressed region, but first order (~h_T / 10 ~ 1e-3 at most) across the Tillotson
+  // branch switch at rho0 and where cold-side queries are clamped (sesame_table.hpp): 1e-4
+  // in R (an integral over the body), 1e-3 in P_c and T_c (measured: 1e-5, 1e-4 to 3e-4,
+  // 3e-4).
+  const auto mats = sph::eos::Materials::with_builtins();
+  std::vector<double> rho, T, u, P, c, s;
+  for (int i = 0; i < 321; ++i) rho.push_back(2000.0 * std::pow(4.0, i / 320.0));
+  for (int j = 0; j < 161; ++j) T.push_back(std::pow(1e4, j / 160.0));
+  for (double r : rho)
+    for (double t : T) {
+      const double uu = mats.internal_energy(101, r, t);
+      const auto st = mats.state(101, r, uu);
+      u.push_back(uu);
+      P.push_back(st.P);
+      c.push_back(st.c);
+      s.push_back(0.0);  // no entropy column: adiabats from du = P/rho^2 drho
+    }
+  const auto path = (std::filesystem::temp_directory_path() /
+                     ("profile_granite_table_" + std::to_string(::getpid()) + ".txt"))
+                        .string();
+  sph::eos::write_sesame_table(path, "granite_table", rho, T, u, P, c, s);
+
+  for (const char* thermal : {"isothermal", "adiabatic"}) {
+    ProfileOptions o;
+    o.mass = 0.107;
+    o.thermal = thermal;
+    o.layers = {"iron:0.3", "sesame_basalt"};
+    o.tables = {"sesame_basalt=" + path};
+    const auto t0 = std::chrono::steady_clock::now();
+    const Profile table = solve_profile(o.spec());
+    std::printf("measured: table profile (%s) took %.2f s\n", thermal,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    o.layers = {"iron:0.3", "granite"};
+    o.tables.clear();
+    const Profile tillotson = solve_profile(o.spec());
+    std::printf("measured: table vs Tillotson granite mantle (%s): dR/R = %.1e, dP_c/P_c = %.1e, "
+                "T_c %.1f vs %.1f K\n",
+                thermal, std::abs(table.radius / tillotson.radius - 1),
+                std::abs(table.P_center / tillotson.P_center - 1), table.T_center,
+                tillotson.T_center);
+    EXPECT_EQ(table.material_ids[1], 301);
+    EXPECT_LT(std::abs(table.radius / tillotson.radius - 1), 1e-4) << thermal;
+    EXPECT_LT(std::abs(table.P_center / tillotson.P_center - 1), 1e-3) << thermal;
+    EXPECT_LT(std::abs(table.T_center / tillotson.T_center - 1), 1e-3) << thermal;
+  }
+  std::filesystem::remove(path);
 }
 
 }  // namespace

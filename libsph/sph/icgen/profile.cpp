@@ -449,13 +449,25 @@ double root_callback(double x, void* params) {
 /// goes from the uncompressed body towards compression (radius down, mass up): compression
 /// only shrinks a body, so the root lies on that side. No monotonicity is assumed (for an
 /// n = 1 polytrope the residual even decreases with R): f > 0 means mass is left at the
-/// centre, and the first sign change is taken.
+/// centre, and the first sign change is taken. A trial that fails numerically (typically
+/// pressures beyond the EOS's range: a tabulated material's densest row) is too compressed;
+/// the scan then bisects (geometrically) between the last good trial and the failed one.
 void bracket(const std::function<double(double)>& f, double x0, double factor, double& lo,
              double& hi, const char* what) {
-  double x = x0, fx = f(x);
-  for (int it = 0; it < 300; ++it) {
-    const double x_next = x * factor;
-    const double f_next = f(x_next);
+  double x = x0, fx = f(x);  // the uncompressed body must integrate
+  double step = factor;
+  std::exception_ptr last_failure;
+  for (int it = 0; it < 400; ++it) {
+    const double x_next = x * step;
+    double f_next = 0;
+    try {
+      f_next = f(x_next);
+    } catch (const NumericalError&) {
+      last_failure = std::current_exception();
+      step = std::sqrt(step);  // closer to the last good trial
+      if (std::abs(step - 1.0) < 1e-12) break;
+      continue;
+    }
     if ((fx > 0) != (f_next > 0)) {
       lo = std::min(x, x_next);
       hi = std::max(x, x_next);
@@ -464,6 +476,7 @@ void bracket(const std::function<double(double)>& f, double x0, double factor, d
     x = x_next;
     fx = f_next;
   }
+  if (last_failure) std::rethrow_exception(last_failure);
   throw NumericalError(std::string("profile: no ") + what +
                        " gives a hydrostatic body (root not bracketed)");
 }

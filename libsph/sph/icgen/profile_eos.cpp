@@ -50,4 +50,24 @@ std::function<double(double P, double T)> adiabat_from_cold_curve(
   };
 }
 
+std::function<double(double P, double T)> adiabat_from_first_law(
+    std::function<double(double rho, double u)> pressure,
+    std::function<double(double rho, double T)> internal_energy,
+    std::function<double(double P, double T)> density) {
+  return [pressure = std::move(pressure), internal_energy = std::move(internal_energy),
+          density = std::move(density)](double P, double T) {
+    const double rho = density(P, T);
+    const double u = internal_energy(rho, T);
+    const double drho = 1e-6 * rho, dT = 1e-6 * T;
+    const double u_rho = (internal_energy(rho + drho, T) - internal_energy(rho - drho, T)) / (2 * drho);
+    const double u_T = (internal_energy(rho, T + dT) - internal_energy(rho, T - dT)) / (2 * dT);
+    const double p = pressure(rho, u);
+    const double dP_drho_u = (pressure(rho + drho, u) - pressure(rho - drho, u)) / (2 * drho);
+    const double du = 1e-6 * std::max(std::abs(u), 1.0);
+    const double dP_du_rho = (pressure(rho, u + du) - pressure(rho, u - du)) / (2 * du);
+    const double dT_drho = (p / (rho * rho) - u_rho) / u_T;
+    return dT_drho / (dP_drho_u + p / (rho * rho) * dP_du_rho);
+  };
+}
+
 }  // namespace sph::icgen

@@ -44,4 +44,14 @@ std::function<double(double P, double T)> adiabat_from_cold_curve(
     std::function<double(double rho, double u)> pressure, std::function<double(double rho)> u_cold,
     double c_v, std::function<double(double P, double T)> density);
 
+/// The adiabat of any material given as P(rho, u) and u(rho, T) (tables): the first law at
+/// ds = 0, du = P/rho^2 drho, with du = u_rho drho + u_T dT, gives
+///   dT/drho|_s = (P/rho^2 - u_rho) / u_T,   dT/dP|_s = dT/drho|_s / (dP/drho)_s,
+/// (dP/drho)_s = dP/drho|_u + (P/rho^2) dP/du|_rho; all partials by central differences
+/// (relative steps 1e-6; on a bilinear table they are the cells' own slopes).
+std::function<double(double P, double T)> adiabat_from_first_law(
+    std::function<double(double rho, double u)> pressure,
+    std::function<double(double rho, double T)> internal_energy,
+    std::function<double(double P, double T)> density);
+
 }  // namespace sph::icgen

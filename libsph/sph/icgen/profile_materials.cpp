@@ -68,23 +68,14 @@ LayerEos layer_eos_from_material(const eos::Material& material) {
       eos.adiabatic_dT_dP = [gamma](double P, double T) { return (gamma - 1.0) / gamma * T / P; };
       break;
     }
-    case eos::EosKind::table: {
-      auto density = eos.density;
-      eos.adiabatic_dT_dP = [m, density](double P, double T) {
-        const double rho = density(P, T);
-        const double u = eos::material_internal_energy(*m, rho, T);
-        const double h = 1e-4;  // relative step in rho: O(h^2) = 1e-8 truncation
-        double Tpm[2], Ppm[2];
-        for (int s = 0; s < 2; ++s) {
-          const double r = rho * (s ? 1.0 + h : 1.0 - h);
-          const double uu = eos::material_internal_energy_on_adiabat(*m, rho, u, r);
-          Tpm[s] = eos::material_temperature(*m, r, uu);
-          Ppm[s] = eos::material_pressure(*m, r, uu);
-        }
-        return (Tpm[1] - Tpm[0]) / (Ppm[1] - Ppm[0]);
-      };
+    case eos::EosKind::table:
+      // First law with the table's u(rho, T) and P(rho, u): the same isentrope the EOS
+      // integrates for tables without entropy, without an ODE per call.
+      eos.adiabatic_dT_dP = adiabat_from_first_law(
+          [m](double rho, double u) { return eos::material_pressure(*m, rho, u); },
+          [m](double rho, double T) { return eos::material_internal_energy(*m, rho, T); },
+          eos.density);
       break;
-    }
   }
   return eos;
 }

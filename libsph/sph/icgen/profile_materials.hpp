@@ -5,8 +5,8 @@
 //    (adiabat_from_cold_curve, profile_eos.hpp): the adiabatic Tillotson profile that WoMa does
 //    not offer;
 //  - ideal gas: Poisson's adiabat T ~ P^((gamma-1)/gamma), dT/dP = (gamma-1)/gamma T/P;
-//  - tables: dT/dP along the EOS's own adiabat (Materials::internal_energy_on_adiabat), by
-//    central differences in rho.
+//  - tables: the first law on the table's u(rho, T) and P(rho, u) (adiabat_from_first_law),
+//    the isentrope that sph/eos integrates for tables without an entropy column.
 #include <string>
 
 #include "sph/eos/material.hpp"

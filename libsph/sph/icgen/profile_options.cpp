@@ -2,9 +2,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
+#include "sph/eos/material_ids.hpp"
+#include "sph/eos/materials.hpp"
 #include "sph/icgen/profile_args.hpp"
 #include "sph/icgen/profile_materials.hpp"
 
@@ -47,6 +50,10 @@ void add_profile_options(CLI::App& cmd, ProfileOptions& o) {
   cmd.add_option("--thermal", o.thermal,
                  "temperature profile of layers without their own: isothermal | power=A "
                  "(T = K rho^A, K fixed at the layer's top, as WoMa) | adiabatic");
+  cmd.add_option("--eos-table", o.tables,
+                 "MATERIAL=PATH: the table of a tabulated material (SWIFT/WoMa SESAME-style "
+                 "file, e.g. sesame_iron=SESAME_iron_2140.txt), repeated; relative paths from "
+                 "the working folder");
   cmd.add_option("--profile-rows", o.rows, "about this many rows in the profile (>= 16)");
   cmd.add_option("--tolerance", o.tolerance,
                  "relative accuracy of the root: mass left at the centre |m(0)|/M");
@@ -72,12 +79,29 @@ ProfileSpec ProfileOptions::spec() const {
   s.tolerance = tolerance;
   s.rows = rows;
   const Thermal default_thermal = parse_thermal(thermal, "--thermal");
+  // Materials: the built-ins (ideal gas, Tillotson), plus the tables given.
+  eos::Materials materials = eos::Materials::with_builtins();
+  for (const auto& t : tables) {
+    const std::string where = "--eos-table '" + t + "'";
+    const auto eq = t.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == t.size())
+      throw InputError(where, "is not MATERIAL=PATH");
+    const auto id = eos::material_id_from_string(t.substr(0, eq));
+    if (!id) throw InputError(where, "unknown material '" + t.substr(0, eq) + "'");
+    materials.configure(*id, {{"table", t.substr(eq + 1)}}, where, std::filesystem::current_path());
+  }
   std::vector<LayerArg> args;
   for (const auto& text : layers) args.push_back(parse_layer_arg(text, "--layer"));
   const std::vector<double> fractions = resolve_mass_fractions(args, "--layer");
   for (std::size_t k = 0; k < args.size(); ++k) {
     ProfileLayer l;
-    l.eos = builtin_layer_eos(args[k].material_id, "--layer '" + args[k].text + "'");
+    const int id = args[k].material_id;
+    if (!materials.has(id))
+      throw InputError("--layer '" + args[k].text + "'",
+                       "material " + eos::material_name(id) + " (ID " + std::to_string(id) +
+                           ") has no equation of state here: give its table with --eos-table " +
+                           eos::material_name(id) + "=PATH");
+    l.eos = layer_eos_from_material(materials.material(id));
     l.mass_fraction = fractions[k];
     l.thermal = args[k].thermal.value_or(default_thermal);
     if (l.thermal.kind == ThermalKind::adiabatic && !l.eos.adiabatic_dT_dP)

@@ -4,6 +4,7 @@
 //   --mass M --mass-unit earth|kg | --radius R --radius-unit km|m|earth
 //   --layer MATERIAL[:MASS_FRACTION[:THERMAL]] (repeated, innermost first)
 //   --surface-pressure Pa  --surface-temperature K  --thermal isothermal|power=A|adiabatic
+//   --eos-table MATERIAL=PATH (repeated: tabulated materials, e.g. sesame_iron=iron.txt)
 //   --profile-rows N  --tolerance X
 #include <CLI/CLI.hpp>
 #include <optional>
@@ -23,6 +24,7 @@ struct ProfileOptions {
   double surface_pressure = 1.0e5;
   double surface_temperature = 300.0;
   std::string thermal = "isothermal";
+  std::vector<std::string> tables;  ///< MATERIAL=PATH, for SESAME-style materials
   int rows = 1000;
   double tolerance = 1.0e-6;
 
