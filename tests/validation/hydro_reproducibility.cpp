@@ -1,0 +1,118 @@
+// Reproducibility (issue 3): the result does not depend on the thread count (1 vs 2 OpenMP
+// threads give bit-identical snapshots), and a run stopped at a checkpoint and resumed with
+// resume_scene reproduces the uninterrupted run bit for bit. Small Sedov blast (10^3 cubic
+// lattice, periodic unit box) with every effect of the hydro scene on.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstring>
+#include <string>
+
+#include "sph/icgen/test_problems.hpp"
+#include "sph/icgen/test_problems_analysis.hpp"
+#include "sph/integrator/simulation.hpp"
+#include "sph/scene/scene.hpp"
+#include "support/temp_dir.hpp"
+
+namespace {
+
+const char* kScene = R"([run]
+t_end = 0.01
+dt_max = 0.0005
+dimension = 3
+snapshot_every = 0.005
+checkpoint_every = 0
+[box]
+periodic = [1.0, 1.0, 1.0]
+[hydro]
+kernel = "cubic_spline"
+eta = 1.2348
+cfl = 0.2
+[artificial_viscosity]
+alpha = 1.0
+beta = 2.0
+balsara = true
+[artificial_conductivity]
+alpha_u = 1.0
+[materials.0]
+gamma = 1.4
+)";
+
+sph::io::Snapshot ic() {
+  sph::icgen::SedovSpec spec;
+  spec.n_side = 10;  // 1000 particles
+  return sph::icgen::make_sedov(spec);
+}
+
+sph::scene::Scene scene_in(const sph::test::TempDir& dir, const std::string& out) {
+  sph::scene::Scene s = sph::scene::parse_scene(kScene, "repro.toml", dir.path().string());
+  s.run.output_dir = dir.file(out);
+  return s;
+}
+
+/// Every field of the two snapshots, compared bit for bit.
+void expect_identical(const sph::io::Snapshot& a, const sph::io::Snapshot& b) {
+  ASSERT_EQ(a.particles.size(), b.particles.size());
+  EXPECT_EQ(std::memcmp(&a.header.time, &b.header.time, sizeof(double)), 0);
+  ASSERT_EQ(a.particles.fields(), b.particles.fields());
+  for (sph::Field f : a.particles.fields()) {
+    const auto& info = sph::info(f);
+    if (info.kind == sph::FieldKind::integer) {
+      const auto x = a.particles.integer(f), y = b.particles.integer(f);
+      EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size_bytes()), 0) << info.name;
+    } else if (info.kind == sph::FieldKind::real) {
+      const auto x = a.particles.real(f), y = b.particles.real(f);
+      EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size_bytes()), 0) << info.name;
+    } else {
+      for (int c = 0; c < 3; ++c) {
+        const auto x = a.particles.vec(f)[c], y = b.particles.vec(f)[c];
+        EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size_bytes()), 0) << info.name << "[" << c << "]";
+      }
+    }
+  }
+}
+
+TEST(HydroReproducibility, OneAndTwoThreadsGiveIdenticalSnapshots) {
+  sph::test::TempDir dir;
+  sph::integrator::RunOptions opt;
+  opt.progress = false;
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const auto s1 = scene_in(dir, "one");
+  sph::integrator::run_scene(s1, ic(), opt);
+  omp_set_num_threads(2);
+  const auto s2 = scene_in(dir, "two");
+  sph::integrator::run_scene(s2, ic(), opt);
+  omp_set_num_threads(saved);
+  expect_identical(sph::icgen::last_snapshot(s1.run.output_dir),
+                   sph::icgen::last_snapshot(s2.run.output_dir));
+}
+
+TEST(HydroReproducibility, ResumedRunRepeatsUninterruptedRun) {
+  sph::test::TempDir dir;
+  sph::integrator::RunOptions opt;
+  opt.progress = false;
+  const auto whole = scene_in(dir, "whole");
+  const auto full = sph::integrator::run_scene(whole, ic(), opt);
+  ASSERT_GT(full.steps, 6);
+  // First part: checkpoint after every step (1e-9 wall seconds), stop half-way by step count.
+  auto part = scene_in(dir, "parts");
+  part.run.checkpoint_every = 1e-9;
+  part.run.max_steps = full.steps / 2;
+  const auto first = sph::integrator::run_scene(part, ic(), opt);
+  EXPECT_EQ(first.steps, full.steps / 2);
+  EXPECT_LT(first.time, whole.run.t_end);
+  // Second part: resume from the checkpoint without the step limit.
+  part.run.max_steps = 0;
+  sph::integrator::RunOptions ropt = opt;
+  ropt.resume_dir = part.run.output_dir;
+  const auto second = sph::integrator::resume_scene(part, ropt);
+  EXPECT_EQ(second.steps, full.steps);
+  expect_identical(sph::icgen::last_snapshot(whole.run.output_dir),
+                   sph::icgen::last_snapshot(part.run.output_dir));
+  // The middle snapshot (t = 0.005) too: it may fall in either part.
+  expect_identical(sph::io::read_snapshot(whole.run.output_dir + "/snapshot_0001.h5"),
+                   sph::io::read_snapshot(part.run.output_dir + "/snapshot_0001.h5"));
+}
+
+}  // namespace
