@@ -5,7 +5,9 @@
 #include <memory>
 #include <string>
 
+#include "sph/app/program.hpp"
 #include "sph/app/subcommands.hpp"
+#include "sph/icgen/profile_check.hpp"
 #include "sph/icgen/profile.hpp"
 #include "sph/icgen/profile_options.hpp"
 #include "sph/icgen/profile_output.hpp"
@@ -34,6 +36,7 @@ sph::app::Subcommand profile_command("icgen", [](CLI::App& parent) {
   cmd->callback([=] {
     const sph::icgen::ProfileSpec spec = options->spec();
     const sph::icgen::Profile p = sph::icgen::solve_profile(spec);
+    for (const auto& w : sph::icgen::profile_warnings(p, spec)) sph::app::warn("icgen", w);
     emit(*output, sph::icgen::profile_csv(p));
     if (!summary->empty()) emit(*summary, sph::icgen::profile_summary_json(p, spec));
     char line[256];

@@ -66,6 +66,11 @@ assert abs(b['mass'] / a['mass'] - 1) < 1e-5, (a['mass'], b['mass'])"
 import json; s = json.load(open('$work/t.json'))
 assert s['T_center'] > s['T_boundaries'][0] > 300, s"
 
+# A warning (not an error) for a condensed material on its vapour branch: Tillotson water at
+# 300 K and 1 bar (u = c_v T beyond E_iv).
+"$ICGEN" profile --mass 0.05 --layer water -o "$work/w.csv" 2>"$work/err"
+grep -q "^icgen: warning: layer 1 (water)" "$work/err" || fail "no vapour-branch warning: $(cat "$work/err")"
+
 # Bad input: exit code, one line naming the option and the value, no output file.
 expect_error() {  # code pattern args...
   local code=$1 pattern=$2; shift 2

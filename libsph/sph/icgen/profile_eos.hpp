@@ -4,6 +4,7 @@
 // analytic materials (incompressible, polytrope) and takes the real ones through an adaptor
 // (profile_materials.hpp).
 #include <functional>
+#include <limits>
 #include <string>
 
 namespace sph::icgen {
@@ -19,6 +20,9 @@ struct LayerEos {
   /// (dT/dP) along an isentrope (K/Pa) at (P, T). Only adiabatic layers call it; empty means
   /// the material offers no adiabats (the solver then refuses `adiabatic` for it).
   std::function<double(double P, double T)> adiabatic_dT_dP;
+  /// The material's reference (solid) density, kg/m^3, if it has one (Tillotson rho0; NaN for
+  /// an ideal gas or unknown): used only to warn about layers far below it (profile_check.hpp).
+  double reference_density = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Uniform density `rho`, whatever P and T: the incompressible sphere of the textbooks

@@ -54,6 +54,7 @@ LayerEos layer_eos_from_material(const eos::Material& material) {
   eos.material_id = static_cast<int>(m->id);
   eos.name = m->name.empty() ? eos::material_name(m->id) : m->name;
   eos.density = ContinuedDensity{m};
+  eos.reference_density = m->rho_ref;
   eos.internal_energy = [m](double rho, double T) {
     return eos::material_internal_energy(*m, rho, T);
   };
