@@ -13,6 +13,14 @@
 #include "sph/gravity/softening.hpp"
 #include "sph/tree/octree.hpp"
 
+// gcc vectorises the pair loops below under `omp simd`; clang 14 cannot (selects between
+// polynomial branches) and warns that it did not, so it gets no pragma.
+#if defined(__clang__)
+#define SPH_GRAVITY_SIMD
+#else
+#define SPH_GRAVITY_SIMD _Pragma("omp simd reduction(+ : bx, by, bz, bp)")
+#endif
+
 namespace sph::gravity {
 namespace {
 
@@ -55,7 +63,7 @@ inline void sum_particles(double xi, double yi, double zi, double Hi, std::uint3
                           const double* __restrict sH, const std::uint32_t* __restrict sid,
                           std::size_t n, double& ax, double& ay, double& az, double& phi) {
   double bx = 0, by = 0, bz = 0, bp = 0;
-#pragma omp simd reduction(+ : bx, by, bz, bp)
+SPH_GRAVITY_SIMD
   for (std::size_t k = 0; k < n; ++k) {
     const double dx = xi - sx[k], dy = yi - sy[k], dz = zi - sz[k];
     const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -89,7 +97,7 @@ inline void sum_multipoles(double xi, double yi, double zi, const Multipoles& mp
   const double *qxx = mp.qxx.data(), *qxy = mp.qxy.data(), *qxz = mp.qxz.data(),
                *qyy = mp.qyy.data(), *qyz = mp.qyz.data(), *qzz = mp.qzz.data();
   double bx = 0, by = 0, bz = 0, bp = 0;
-#pragma omp simd reduction(+ : bx, by, bz, bp)
+SPH_GRAVITY_SIMD
   for (std::size_t k = 0; k < n; ++k) {
     const double dx = xi - cx[k], dy = yi - cy[k], dz = zi - cz[k];
     const double r2 = dx * dx + dy * dy + dz * dz;
