@@ -305,10 +305,12 @@ Sweep::LayerEnd Sweep::integrate_layer(const LayerContext& ctx, double r_top, co
 void Sweep::sample_layer(const LayerContext& ctx, double r_top, const State& y_top,
                          double r_bottom, const State& y_bottom, bool innermost, std::size_t k,
                          Profile& out) {
-  // Uniform in r; intervals in proportion to the layer's thickness, an even number (so that
-  // Simpson's rule applies layer by layer), at least 16.
+  // Uniform in r within a layer; intervals in proportion to the mean of the layer's share of
+  // the radius and of the mass (so that a thick, light atmosphere does not starve the core of
+  // rows), an even number (Simpson's rule applies layer by layer), at least 16.
   const double r_end = innermost ? 0.0 : r_bottom;
-  int n = static_cast<int>(std::lround(spec_.rows * (r_top - r_end) / R_));
+  const double share = 0.5 * (r_top - r_end) / R_ + 0.5 * spec_.layers[k].mass_fraction;
+  int n = static_cast<int>(std::lround(spec_.rows * share));
   n = std::max(16, n + (n % 2));
   out.points.push_back(point(ctx, r_top, y_top, k));
   OdeParams op{this, &ctx};

@@ -33,8 +33,9 @@ struct ProfileSpec {
   double gravitational_constant = constants::G;  ///< override for dimensionless tests
   /// Requested relative accuracy of the root: |m(r = 0)| / M.
   double tolerance = 1.0e-6;
-  /// Rows in the sampled profile (about; each layer gets rows in proportion to its thickness,
-  /// at least 16, plus both sides of every boundary).
+  /// Rows in the sampled profile (about; each layer gets rows in proportion to the mean of its
+  /// shares of the radius and of the mass, at least 16, uniform in r within the layer; both
+  /// sides of every boundary).
   int rows = 1000;
 };
 
