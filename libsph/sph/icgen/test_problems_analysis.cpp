@@ -136,3 +136,37 @@ io::Snapshot last_snapshot(const std::string& dir) {
   return io::read_snapshot(dir + "/" + best);
 }
 }  // namespace sph::icgen
+
+namespace sph::icgen {
+BlastRadius blast_radius(const io::Snapshot& s, const double centre[3],
+                         const exact::SedovTaylor& exact, double rho0, double threshold) {
+  const auto& p = s.particles;
+  const auto x = p.vec(Field::position);
+  const auto rho = p.real(Field::density);
+  double sr = 0, sw = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (rho[i] <= threshold * rho0) continue;
+    const double dx = x.x[i] - centre[0], dy = x.y[i] - centre[1], dz = x.z[i] - centre[2];
+    sr += rho[i] * std::sqrt(dx * dx + dy * dy + dz * dz);
+    sw += rho[i];
+  }
+  BlastRadius b;
+  b.raw_mean = sw > 0 ? sr / sw : 0;
+  // The exact statistic: int rho^2 r^3 dr / int rho^2 r^2 dr over rho > threshold (midpoint
+  // rule, 20000 shells inside R).
+  const double t = s.header.time;
+  const double R = exact.shock_radius(t);
+  const int n = 20000;
+  double er = 0, ew = 0;
+  for (int k = 0; k < n; ++k) {
+    const double r = (k + 0.5) / n * R;
+    const double d = exact.sample(r, t).rho;
+    if (d <= threshold * rho0) continue;
+    er += d * d * r * r * r;
+    ew += d * d * r * r;
+  }
+  b.exact_mean = ew > 0 ? er / ew : 0;
+  b.radius = b.exact_mean > 0 ? b.raw_mean * R / b.exact_mean : 0;
+  return b;
+}
+}  // namespace sph::icgen

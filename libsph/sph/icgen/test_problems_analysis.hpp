@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sph/analysis/exact/riemann.hpp"
+#include "sph/analysis/exact/sedov.hpp"
 #include "sph/io/snapshot.hpp"
 
 namespace sph::icgen {
@@ -50,6 +51,20 @@ std::vector<RadialBin> radial_density(const io::Snapshot& s, const double centre
 }  // namespace sph::icgen
 
 namespace sph::icgen {
+/// Shock radius of a blast from the density-weighted mean radius of the compressed shell:
+/// <r> = sum rho_i r_i / sum rho_i over particles with rho_i > threshold (equal masses: a
+/// particle sum samples mass, so <r> = int rho^2 r dV / int rho^2 dV), divided by the same
+/// statistic of the exact similarity solution (0.969 R for gamma 5/3, threshold 1.5 rho0), so
+/// that it estimates R itself. Robust to the lattice noise that makes the peak of a radial
+/// profile jump by a shell spacing.
+struct BlastRadius {
+  double raw_mean = 0;   ///< <r> of the particles
+  double exact_mean = 0; ///< <r> of the exact solution, same weighting and threshold
+  double radius = 0;     ///< raw_mean * R_exact / exact_mean
+};
+BlastRadius blast_radius(const io::Snapshot& s, const double centre[3],
+                         const exact::SedovTaylor& exact, double rho0, double threshold);
+
 /// The snapshot_NNNN.h5 with the highest index in `dir` (the end state of a run).
 io::Snapshot last_snapshot(const std::string& dir);
 }  // namespace sph::icgen
