@@ -114,8 +114,9 @@ void check_sod(double gamma) {
   // crossing sits within that of the exact one (measured: within 0.002).
   const double h_right = 1.2348 * 8.0 / static_cast<double>(dense.back());
   EXPECT_NEAR(fine.shock_x, 1.0 + exact.right_head * kT, 2 * h_right);
-  // L1 at the finest resolution below 0.012: first-order convergence from ~2e-2 at ~100
-  // dense particles (VALIDATION.md) gives ~6e-3 at 384; measured 7.4e-3 (1.4), 7.3e-3 (5/3).
+  // L1 at the finest resolution below 0.012: the measured 2.2e-2 at 96 dense particles,
+  // reduced at the required order 0.7 over a factor 4 in N, gives 0.0083; measured 7.4e-3
+  // (gamma 1.4) and 7.3e-3 (5/3). The bound leaves ~50% for platform noise.
   EXPECT_LT(fine.l1, 0.012);
 }
 
