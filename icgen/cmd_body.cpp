@@ -1,0 +1,111 @@
+// icgen body: a layered body of equal-mass particles in stretched-equal-area shells that follow
+// a hydrostatic profile (sph/icgen/body.hpp for the method, PRODUCT.md for the contract).
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "sph/app/subcommands.hpp"
+#include "sph/core/error.hpp"
+#include "sph/icgen/body.hpp"
+#include "sph/icgen/profile.hpp"
+#include "sph/icgen/profile_options.hpp"
+#include "sph/io/snapshot.hpp"
+#include "sph/kernels/kernel_type.hpp"
+
+namespace {
+
+std::string g(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+struct BodyArgs {
+  sph::icgen::ProfileOptions profile;
+  std::size_t particles = 0;
+  std::string kernel = "wendland_c2";
+  double eta = 1.487;
+  std::uint64_t seed = 1;
+  bool relax = false;
+  std::string output;
+};
+
+sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
+  auto* cmd = parent.add_subcommand(
+      "body", "a layered body of equal-mass particles on stretched equal-area shells "
+              "(Kegerreis et al. 2019) following a hydrostatic profile (SWIFT snapshot)");
+  auto a = std::make_shared<BodyArgs>();
+  sph::icgen::add_profile_options(*cmd, a->profile);
+  cmd->add_option("--particles", a->particles, "number of particles (about: per-layer rounding)")
+      ->required();
+  cmd->add_option("--kernel", a->kernel, "kernel the body is meant for (recorded)");
+  cmd->add_option("--eta", a->eta, "h = eta (m/rho)^(1/3); 1.487: ~100 neighbours for Wendland C2");
+  cmd->add_option("--seed", a->seed, "seed of the shells' random rotations");
+  cmd->add_flag("--relax", a->relax, "settle the body (not available yet)");
+  cmd->add_option("-o,--output", a->output, "snapshot file, '-' = standard output")->required();
+  cmd->callback([a] {
+    if (a->relax)
+      throw sph::InputError("--relax",
+                            "not available yet: relaxation needs self-gravity in sphrun; place "
+                            "without --relax and settle the body with a sphrun scene that has "
+                            "[self_gravity] and [damping]");
+    const auto kernel = sph::kernels::parse_kernel_type(a->kernel);
+    const auto t0 = std::chrono::steady_clock::now();
+    const sph::icgen::ProfileSpec spec = a->profile.spec();
+    const sph::icgen::Profile p = sph::icgen::solve_profile(spec);
+    const auto t1 = std::chrono::steady_clock::now();
+    sph::icgen::BodyOptions o;
+    o.particles = a->particles;
+    o.eta = a->eta;
+    o.seed = a->seed;
+    const sph::icgen::BodyLayout layout = sph::icgen::plan_body_shells(p, a->particles);
+    sph::io::Snapshot snap;
+    snap.particles = sph::icgen::place_body(p, layout, o);
+    const auto t2 = std::chrono::steady_clock::now();
+    const double box = 4.0 * p.radius;
+    snap.header.box_size = {box, box, box};
+    snap.header.periodic = false;
+    snap.header.dimension = 3;
+    std::string layers, radii, masses;
+    for (std::size_t i = 0; i < a->profile.layers.size(); ++i)
+      layers += (i ? " " : "") + a->profile.layers[i];
+    for (std::size_t i = 0; i < p.layer_radii.size(); ++i) {
+      radii += (i ? " " : "") + g(p.layer_radii[i]);
+      masses += (i ? " " : "") + g(layout.layer_particle_mass[i]);
+    }
+    snap.parameters = {
+        {"icgen:command", "body"},
+        {"body:method", "stretched equal area shells (Kegerreis et al. 2019)"},
+        {sph::icgen::body_mass_key, g(p.mass)},
+        {sph::icgen::body_radius_key, g(p.radius)},
+        {"body:layers", layers},
+        {"body:layer_radii", radii},
+        {"body:layer_particle_masses", masses},
+        {"body:surface_pressure", g(spec.surface_pressure)},
+        {"body:surface_temperature", g(spec.surface_temperature)},
+        {"body:thermal", a->profile.thermal},
+        {"body:profile_tolerance", g(spec.tolerance)},
+        {"body:particles_requested", std::to_string(a->particles)},
+        {"body:particles", std::to_string(layout.particles)},
+        {"body:shells", std::to_string(layout.shells.size())},
+        {"body:kernel", std::string(sph::kernels::kernel_name(kernel))},
+        {"body:eta", g(a->eta)},
+        {"body:seed", std::to_string(a->seed)},
+        {"body:relaxed", "false"},
+    };
+    sph::io::write_snapshot(a->output, snap);
+    const auto t3 = std::chrono::steady_clock::now();
+    auto sec = [](auto d) { return std::chrono::duration<double>(d).count(); };
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "icgen: body: %zu particles (%zu requested) in %zu shells, M = %.6g kg, "
+                  "R = %.6g km; profile %.2f s, placement %.2f s, write %.2f s\n",
+                  layout.particles, a->particles, layout.shells.size(), p.mass, p.radius / 1e3,
+                  sec(t1 - t0), sec(t2 - t1), sec(t3 - t2));
+    std::cerr << line;
+  });
+});
+
+}  // namespace
