@@ -1,6 +1,6 @@
 #pragma once
 // Physical constants and planetary reference values, SI, in one place with their sources.
-// Material parameters live with their equations of state (sph/eos/materials.cpp).
+// Material parameters live with their equations of state (sph/eos/material_data.cpp).
 
 namespace sph::constants {
 

@@ -16,6 +16,7 @@
 #include "sph/core/phase_timer.hpp"
 #include "sph/core/sfc.hpp"
 #include "sph/eos/materials.hpp"
+#include "sph/gravity/gravity.hpp"
 #include "sph/integrator/diagnostics.hpp"
 #include "sph/integrator/time_step.hpp"
 #include "sph/physics/hydro/density.hpp"
@@ -64,6 +65,7 @@ class Simulation {
     header_.dimension = scene_.run.dimension;
     prepare_fields();
     prepare_materials();
+    prepare_gravity();
   }
 
   void restore_run_state(const std::vector<std::pair<std::string, std::string>>& params) {
@@ -88,6 +90,7 @@ class Simulation {
           std::strtod(get("checkpoint:L0_" + std::to_string(c)).c_str(), nullptr);
     }
     initial_.momentum_scale = std::strtod(get("checkpoint:p_scale0").c_str(), nullptr);
+    gravity_dt_ = std::strtod(get("checkpoint:gravity_dt").c_str(), nullptr);
     resumed_ = true;
   }
 
@@ -211,13 +214,37 @@ class Simulation {
     materials_.require(p_.integer(Field::material_id), "initial conditions");
   }
 
+  void prepare_gravity() {
+    if (!scene_.self_gravity) return;
+    const scene::GravityConfig& g = *scene_.self_gravity;
+    gravity_.mode = g.mode == "direct" ? gravity::GravityMode::direct : gravity::GravityMode::tree;
+    gravity_.theta = g.opening_angle;
+    gravity_.relative_alpha = g.relative_criterion;
+    gravity_.G = g.gravitational_constant;
+    if (!g.kernel_softening) {
+      gravity_.softening = gravity::SofteningKind::fixed;
+      gravity_.epsilon = g.fixed_softening;
+    } else {
+      // Softening with the SPH kernel of each particle's h (Price & Monaghan 2007): the
+      // cubic spline's own softened potential, Wendland C2's for the Wendland family and the
+      // Gaussian (closest shape with a closed form).
+      if (!p_.has(Field::smoothing_length))
+        throw InputError(scene_.path,
+                         "[self_gravity] softening = \"kernel\" needs smoothing lengths in the "
+                         "initial conditions (or [hydro]); give a fixed softening length in m");
+      const bool cubic = scene_.hydro && scene_.hydro->kernel == kernels::KernelType::cubic_spline;
+      gravity_.softening =
+          cubic ? gravity::SofteningKind::cubic_spline : gravity::SofteningKind::wendland_c2;
+    }
+  }
+
   // ---- the step recipe ---------------------------------------------------------------
   void derivatives() {
+    if (scene_.hydro || (scene_.self_gravity && gravity_.mode == gravity::GravityMode::tree)) {
+      auto t = timer_.time(Phase::sort);
+      sort_by_morton(p_);
+    }
     if (scene_.hydro) {
-      {
-        auto t = timer_.time(Phase::sort);
-        sort_by_morton(p_);
-      }
       {
         auto t = timer_.time(Phase::density);
         density_stats_ = physics::compute_density(p_, search_, *scene_.hydro, scene_.run.dimension);
@@ -242,7 +269,27 @@ class Simulation {
     }
     if (scene_.self_gravity) {
       auto t = timer_.time(Phase::gravity);
-      throw InputError(scene_.path, "[self_gravity] is not available in this build yet");
+      const std::size_t n = p_.size();
+      for (auto* g : {&grav_x_, &grav_y_, &grav_z_}) g->assign(n, 0.0);
+      const Particles& cp = p_;
+      const std::span<const double> h =
+          cp.has(Field::smoothing_length) ? cp.real(Field::smoothing_length)
+                                          : std::span<const double>{};
+      const auto result = gravity::compute_gravity(
+          cp.vec(Field::position), cp.real(Field::mass), h, gravity_,
+          Vec3Span{grav_x_, grav_y_, grav_z_}, p_.real(Field::potential),
+          gravity_.relative_alpha > 0 && step_ > 0 ? cp.vec(Field::acceleration) : ConstVec3Span{});
+      (void)result;
+      auto a = p_.vec(Field::acceleration);
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        a.x[i] += grav_x_[i];
+        a.y[i] += grav_y_[i];
+        a.z[i] += grav_z_[i];
+      }
+      gravity_dt_ = gravity::gravity_time_step(
+          ConstVec3Span{grav_x_, grav_y_, grav_z_}, h, gravity_,
+          scene_.self_gravity->time_step_factor);
     }
     if (scene_.damping) {
       auto t = timer_.time(Phase::integrate);
@@ -279,6 +326,7 @@ class Simulation {
       crit.kernel_gamma = kernels::kernel_gamma(scene_.hydro->kernel, scene_.run.dimension);
     }
     double dt = global_time_step(p_, crit, scene_.hydro.has_value());
+    if (scene_.self_gravity) dt = std::min(dt, gravity_dt_);
     dt = std::min(dt, scene_.run.dt_max);
     if (!std::isfinite(dt)) dt = scene_.run.snapshot_every > 0 ? scene_.run.snapshot_every
                                                                  : scene_.run.t_end - time_;
@@ -435,7 +483,10 @@ class Simulation {
     s.particles = std::move(p_);
     const std::string target = path.empty() ? snapshot_path(snapshot_index_++) : path;
     try {
-      io::write_snapshot(target, s, extra);
+      std::vector<Field> excluded;
+      if (scene_.self_gravity && !scene_.self_gravity->write_potential)
+        excluded.push_back(Field::potential);
+      io::write_snapshot(target, s, extra, excluded);
     } catch (...) {
       p_ = std::move(s.particles);
       throw;
@@ -473,6 +524,7 @@ class Simulation {
     s.parameters.emplace_back("checkpoint:E_int0", exact(initial_.internal));
     s.parameters.emplace_back("checkpoint:E_pot0", exact(initial_.potential));
     s.parameters.emplace_back("checkpoint:p_scale0", exact(initial_.momentum_scale));
+    s.parameters.emplace_back("checkpoint:gravity_dt", exact(gravity_dt_));
     for (int c = 0; c < 3; ++c) {
       s.parameters.emplace_back("checkpoint:p0_" + std::to_string(c), exact(initial_.momentum[c]));
       s.parameters.emplace_back("checkpoint:L0_" + std::to_string(c),
@@ -551,6 +603,9 @@ class Simulation {
   eos::Materials materials_;
   PhaseTimer timer_;
   physics::DensityStats density_stats_;
+  gravity::GravityConfig gravity_;
+  double gravity_dt_ = std::numeric_limits<double>::infinity();
+  std::vector<double> grav_x_, grav_y_, grav_z_;  // scratch: this step's gravity only
 };
 
 }  // namespace

@@ -154,7 +154,8 @@ void write_field(hid_t group, const Particles& p, Field f) {
   write_string(dataset, "Description", std::string(fi.description));
 }
 
-void write_contents(hid_t file, const Snapshot& s, const std::vector<Field>& extra) {
+void write_contents(hid_t file, const Snapshot& s, const std::vector<Field>& extra,
+                    const std::vector<Field>& excluded) {
   const Particles& p = s.particles;
   {
     Handle header = make_group(file, "/Header");
@@ -194,9 +195,11 @@ void write_contents(hid_t file, const Snapshot& s, const std::vector<Field>& ext
     for (const auto& [key, value] : s.parameters) write_string(params, key.c_str(), value);
   }
   Handle group = make_group(file, particle_group);
+  auto listed = [](const std::vector<Field>& list, Field f) {
+    return std::find(list.begin(), list.end(), f) != list.end();
+  };
   for (Field f : p.fields())
-    if (info(f).written || std::find(extra.begin(), extra.end(), f) != extra.end())
-      write_field(group, p, f);
+    if ((info(f).written || listed(extra, f)) && !listed(excluded, f)) write_field(group, p, f);
 }
 
 // ---- reading helpers ------------------------------------------------------------------
@@ -472,13 +475,14 @@ void validate_particles(const Particles& p, const std::string& where) {
   }
 }
 
-std::string snapshot_to_bytes(const Snapshot& snapshot, const std::vector<Field>& extra) {
+std::string snapshot_to_bytes(const Snapshot& snapshot, const std::vector<Field>& extra,
+                              const std::vector<Field>& excluded) {
   // The "core" driver keeps the file in memory; without a backing store nothing touches disk.
   Handle fapl = detail::plist_handle(H5Pcreate(H5P_FILE_ACCESS));
   H5Pset_fapl_core(fapl, 1 << 20, 0);
   Handle file = detail::file_handle(H5Fcreate("memory.h5", H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
   if (!file.valid()) throw std::runtime_error("HDF5: cannot create an in-memory file");
-  write_contents(file, snapshot, extra);
+  write_contents(file, snapshot, extra, excluded);
   H5Fflush(file, H5F_SCOPE_GLOBAL);
   const ssize_t size = H5Fget_file_image(file, nullptr, 0);
   if (size <= 0) throw std::runtime_error("HDF5: cannot take the in-memory file image");
@@ -514,9 +518,9 @@ Snapshot read_snapshot(const std::string& path, const ReadOptions& options) {
 }
 
 void write_snapshot(const std::string& path, const Snapshot& snapshot,
-                    const std::vector<Field>& extra) {
+                    const std::vector<Field>& extra, const std::vector<Field>& excluded) {
   if (is_stream(path)) {
-    write_standard_output(snapshot_to_bytes(snapshot, extra));
+    write_standard_output(snapshot_to_bytes(snapshot, extra, excluded));
     return;
   }
   AtomicOutput out(path);
@@ -524,7 +528,7 @@ void write_snapshot(const std::string& path, const Snapshot& snapshot,
     Handle file = detail::file_handle(
         H5Fcreate(out.temporary_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
     if (!file.valid()) throw InputError(path, "cannot create the HDF5 file");
-    write_contents(file, snapshot, extra);
+    write_contents(file, snapshot, extra, excluded);
     if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw InputError(path, "write failed (disk full?)");
   }
   out.commit();

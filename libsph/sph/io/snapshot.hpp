@@ -47,12 +47,15 @@ struct ReadOptions {
 Snapshot read_snapshot(const std::string& path, const ReadOptions& options = {});
 
 /// Write every allocated field that snapshots carry (FieldInfo::written), atomically ("-"
-/// writes standard output). `extra_fields` forces fields not normally written.
+/// writes standard output). `extra_fields` forces fields not normally written;
+/// `excluded_fields` leaves out fields that would be (e.g. potentials not asked for).
 void write_snapshot(const std::string& path, const Snapshot& snapshot,
-                    const std::vector<Field>& extra_fields = {});
+                    const std::vector<Field>& extra_fields = {},
+                    const std::vector<Field>& excluded_fields = {});
 
 /// The bytes of the HDF5 file that write_snapshot would write (for streams and tests).
-std::string snapshot_to_bytes(const Snapshot& snapshot, const std::vector<Field>& extra_fields = {});
+std::string snapshot_to_bytes(const Snapshot& snapshot, const std::vector<Field>& extra_fields = {},
+                              const std::vector<Field>& excluded_fields = {});
 /// Parse an HDF5 file image; `name` is used in messages.
 Snapshot snapshot_from_bytes(const std::string& bytes, const std::string& name,
                              const ReadOptions& options = {});
