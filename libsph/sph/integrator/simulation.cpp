@@ -299,6 +299,10 @@ class Simulation {
       const auto v = std::as_const(p_).vec(Field::velocity);
       for (int c = 0; c < 3; ++c)
         for (std::size_t i = 0; i < p_.size(); ++i) a[c][i] -= k * v[c][i];
+      if (scene_.damping->hold_internal_energy && p_.has(Field::internal_energy_rate)) {
+        auto du = p_.real(Field::internal_energy_rate);
+        std::fill(du.begin(), du.end(), 0.0);
+      }
     }
   }
 

@@ -30,7 +30,7 @@ const std::map<std::string, std::vector<std::string>>& schema() {
       {"self_gravity",
        {"mode", "opening_angle", "relative_criterion", "softening", "gravitational_constant",
         "write_potential", "time_step_factor"}},
-      {"damping", {"timescale"}},
+      {"damping", {"timescale", "hold_internal_energy"}},
       {"materials", {}},  // [materials.ID] tables, checked by the EOS registry
   };
   return s;
@@ -332,6 +332,7 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
     r.named("damping");
     DampingConfig d;
     d.timescale = r.number("timescale", 0, true);
+    d.hold_internal_energy = r.boolean("hold_internal_energy", false);
     if (!r.has("timescale")) r.fail("timescale", "is required (s)");
     s.damping = d;
   }

@@ -64,7 +64,10 @@ struct GravityConfig {
 };
 
 struct DampingConfig {
-  double timescale = 0;  ///< s; dv/dt -= v / timescale
+  double timescale = 0;               ///< s; dv/dt -= v / timescale
+  /// Hold each particle's internal energy at its initial value (du/dt = 0) while settling, so
+  /// that viscous heating does not puff a body up (issue 6, --relax).
+  bool hold_internal_energy = false;
 };
 
 struct Scene {
