@@ -66,6 +66,7 @@ DiagnosticsTable::DiagnosticsTable(const std::string& path, long resume_step) : 
     std::fputs("step\ttime\tdt\tE_kin\tE_int\tE_pot\tE_tot\tp_x\tp_y\tp_z\tL_x\tL_y\tL_z\twall_s\tupdates_per_s",
                file_);
     for (auto name : phase_names) std::fprintf(file_, "\tt_%.*s", static_cast<int>(name.size()), name.data());
+    std::fputs("\tp_scale", file_);
     std::fputc('\n', file_);
   }
 }
@@ -84,6 +85,7 @@ void DiagnosticsTable::write(long step, double time, double dt, const Conserved&
                c.momentum[1], c.momentum[2], c.angular_momentum[0], c.angular_momentum[1],
                c.angular_momentum[2], wall_s, updates_per_s);
   for (double s : phase_seconds) std::fprintf(file_, "\t%.6g", s);
+  std::fprintf(file_, "\t%.17g", c.momentum_scale);
   std::fputc('\n', file_);
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // Conserved quantities and the diagnostics table (PRODUCT.md: diagnostics.tsv columns
 // `step time dt E_kin E_int E_pot E_tot p_x p_y p_z L_x L_y L_z wall_s updates_per_s`, then
-// the wall time of each phase in that step).
+// the wall time of each phase in that step, then p_scale = sum m|v|, the scale of momentum
+// drift).
 #include <array>
 #include <cstdio>
 #include <string>

@@ -131,14 +131,19 @@ void apply_override(toml::value& doc, const std::string& spec, const std::string
   const std::string section = spec.substr(0, dot);
   const std::string key = spec.substr(dot + 1, eq - dot - 1);
   const std::string value = spec.substr(eq + 1);
+  // A misspelt --set is a command-line error (exit 2), naming the known sections or keys.
   if (!schema().count(section))
-    throw InputError(name, "--set " + spec + ": unknown section [" + section + "] (known: " +
+    throw UsageError("--set " + spec + ": unknown section [" + section + "] (known: " +
                                join([] {
                                  std::vector<std::string> k;
                                  for (const auto& [s, _] : schema()) k.push_back(s);
                                  return k;
                                }()) +
                                ")");
+  const auto& keys = schema().at(section);
+  if (section != "materials" && std::find(keys.begin(), keys.end(), key) == keys.end())
+    throw UsageError("--set " + spec + ": [" + section + "] has no key '" + key +
+                     "' (known: " + join(keys) + ")");
   toml::table& top = doc.as_table();
   if (!top.count(section)) top[section] = toml::table{};
   toml::value& sec = top[section];
@@ -180,7 +185,17 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
     doc = toml::parse(in, name);
   } catch (const toml::syntax_error& e) {
     // toml11's message carries the line and a caret; keep its first lines.
-    throw InputError(name, std::string("not valid TOML: ") + e.what());
+    // toml11's message spans several lines (location and caret); the error contract is one
+    // line, so the lines are joined.
+    std::string what = e.what(), line;
+    std::istringstream lines(what);
+    std::string joined;
+    while (std::getline(lines, line)) {
+      const auto first = line.find_first_not_of(" |~^");
+      if (first == std::string::npos) continue;
+      joined += (joined.empty() ? "" : " ") + line.substr(first);
+    }
+    throw InputError(name, "not valid TOML: " + joined);
   }
   for (const auto& o : overrides) apply_override(doc, o, name);
 

@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# Issue 2 at the command line: standard streams (-o - and an input of -) give the same
+# bytes as files; bad input exits non-zero with one line `PROGRAM: error: FILE: ...` and
+# leaves no output; Ctrl-C never half-overwrites an existing result; --help/--version.
+set -euo pipefail
+: "${ICGEN:?}" "${SPHRUN:?}" "${ANALYZE:?}" "${PYTHON:?}"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# --help and --version on every program.
+for p in "$ICGEN" "$SPHRUN" "$ANALYZE"; do
+  "$p" --help | grep -q "Usage" || fail "$p --help"
+  "$p" --version | grep -q "sph toolchain" || fail "$p --version"
+done
+
+# Streams: a body through stdout equals the same body written to a file, read back.
+"$ICGEN" sod --dimension 1 --particles 200 -o file.h5 2>/dev/null
+"$ICGEN" sod --dimension 1 --particles 200 -o - 2>/dev/null > stream.h5
+cmp -s file.h5 stream.h5 || "$PYTHON" - <<'PY' || fail "stream output differs from file output"
+import h5py, numpy as np
+a, b = h5py.File("file.h5"), h5py.File("stream.h5")
+for k in a["PartType0"]:
+    assert np.array_equal(a["PartType0"][k][:], b["PartType0"][k][:]), k
+PY
+
+cat > scene.toml <<'TOML'
+[run]
+t_end = 0.01
+dimension = 1
+checkpoint_every = 0
+[box]
+periodic = [2.0, 0, 0]
+[hydro]
+kernel = "cubic_spline"
+eta = 1.2348
+[artificial_viscosity]
+[materials.0]
+gamma = 1.4
+TOML
+# Input from standard input gives the same run as from a file.
+"$SPHRUN" scene.toml --ic file.h5 --out run_file --quiet
+"$ICGEN" sod --dimension 1 --particles 200 -o - 2>/dev/null | "$SPHRUN" scene.toml --ic - --out run_pipe --quiet
+"$PYTHON" - <<'PY' || fail "piped run differs from file run"
+import h5py, numpy as np
+a, b = h5py.File("run_file/snapshot_0001.h5"), h5py.File("run_pipe/snapshot_0001.h5")
+for k in a["PartType0"]:
+    assert np.array_equal(a["PartType0"][k][:], b["PartType0"][k][:]), k
+PY
+
+# Bad input: exit code, one-line message naming the file, and no output left behind.
+expect_error() {  # expected-code message-fragment command...
+  local code=$1 fragment=$2; shift 2
+  set +e
+  "$@" > out.txt 2> err.txt
+  local rc=$?
+  set -e
+  [ "$rc" -eq "$code" ] || fail "exit $rc (expected $code): $* -- $(cat err.txt)"
+  grep -qF -- "$fragment" err.txt || fail "message lacks '$fragment': $(cat err.txt)"
+  [ "$(grep -c 'error' err.txt)" -eq 1 ] || fail "more than one error line: $(cat err.txt)"
+}
+expect_error 1 "missing.h5: no such file" "$SPHRUN" scene.toml --ic missing.h5 --out bad1
+echo "not hdf5" > text.h5
+expect_error 1 "text.h5: is not an HDF5 file" "$SPHRUN" scene.toml --ic text.h5 --out bad2
+"$PYTHON" - <<'PY'
+import h5py, numpy as np, shutil
+for name, edit in [("nan.h5", lambda f: f["PartType0/InternalEnergies"].__setitem__(3, np.nan)),
+                   ("dup.h5", lambda f: f["PartType0/ParticleIDs"].__setitem__(5, 1)),
+                   ("mat.h5", lambda f: f["PartType0/MaterialIDs"].__setitem__(2, 777)),
+                   ("mass.h5", lambda f: f["PartType0/Masses"].__setitem__(0, -1.0)),
+                   ("noh.h5", lambda f: f["PartType0"].__delitem__("SmoothingLengths"))]:
+    shutil.copy("file.h5", name)
+    with h5py.File(name, "r+") as f:
+        edit(f)
+PY
+expect_error 1 "nan.h5: /PartType0/InternalEnergies entry 3 is not finite" "$SPHRUN" scene.toml --ic nan.h5 --out bad3
+expect_error 1 "dup.h5: /PartType0/ParticleIDs: duplicate ID 1" "$SPHRUN" scene.toml --ic dup.h5 --out bad4
+expect_error 1 "mat.h5: /PartType0/MaterialIDs entry 2: unknown material ID 777" "$SPHRUN" scene.toml --ic mat.h5 --out bad5
+expect_error 1 "mass.h5: /PartType0/Masses entry 0 is not positive" "$SPHRUN" scene.toml --ic mass.h5 --out bad6
+expect_error 1 "required dataset /PartType0/SmoothingLengths" "$SPHRUN" scene.toml --ic noh.h5 --out bad7
+for d in bad1 bad2 bad3 bad4 bad5 bad6 bad7; do
+  [ ! -e "$d/snapshot_0000.h5" ] || fail "$d: a snapshot was written for bad input"
+done
+expect_error 1 "output folder '/nonexistent-dir' does not exist" "$ICGEN" sod --dimension 1 --particles 100 -o /nonexistent-dir/x.h5
+expect_error 2 "unknown section [hydr]" "$SPHRUN" scene.toml --set hydr.eta=1 --ic file.h5
+expect_error 2 "[hydro] has no key 'etaa'" "$SPHRUN" scene.toml --set hydro.etaa=1 --ic file.h5
+sed 's/^\[hydro\]$/[hydro]\netaa = 1/' scene.toml > scene2.toml
+expect_error 1 "[hydro] unknown key" "$SPHRUN" scene2.toml --ic file.h5
+expect_error 2 "" "$SPHRUN" --no-such-flag
+expect_error 2 "" "$ICGEN" sod --particles notanumber
+
+# Ctrl-C during a long write leaves the existing result whole and no temporary behind.
+"$ICGEN" sod --dimension 1 --particles 100 -o keep.h5 2>/dev/null
+before=$(md5sum keep.h5)
+"$ICGEN" sod --dimension 3 --particles 3000000 -o keep.h5 2>/dev/null &
+pid=$!
+sleep 1
+kill -INT "$pid" 2>/dev/null || true
+set +e; wait "$pid"; rc=$?; set -e
+if [ "$rc" -ne 0 ]; then
+  [ "$(md5sum keep.h5)" = "$before" ] || fail "interrupted write changed the existing file"
+fi
+ls -a | grep -q '\.tmp\.' && fail "a temporary file was left behind"
+echo "streams_and_errors: all checks passed"

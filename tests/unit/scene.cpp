@@ -1,0 +1,104 @@
+// Scenes: absent section = effect off; misspelt sections and keys are errors that list the
+// known ones; --set overrides; relative paths resolve from the scene's folder.
+#include "sph/scene/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sph/core/error.hpp"
+
+namespace sph::scene {
+namespace {
+
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    parse_scene(text, "s.toml", "/scenes", overrides);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Scene, AbsentSectionsAreOffAndDefaultsHold) {
+  const Scene s = parse_scene("[run]\nt_end = 1.5\nic = \"ic.h5\"\n", "s.toml", "/scenes");
+  EXPECT_FALSE(s.hydro);
+  EXPECT_FALSE(s.artificial_viscosity);
+  EXPECT_FALSE(s.self_gravity);
+  EXPECT_FALSE(s.damping);
+  EXPECT_FALSE(s.box);
+  EXPECT_TRUE(s.effects().empty());
+  EXPECT_EQ(s.run.t_end, 1.5);
+  EXPECT_EQ(s.run.ic, "/scenes/ic.h5");  // relative to the scene's folder
+  EXPECT_EQ(s.run.output_dir, "/scenes/out");
+}
+
+TEST(Scene, SectionsParseIntoTypedConfiguration) {
+  const Scene s = parse_scene(R"(
+[run]
+t_end = 2
+[box]
+periodic = [2.0, 0.5, 0.5]
+[hydro]
+kernel = "cubic_spline"
+eta = 1.2348
+[artificial_viscosity]
+alpha = 1.5
+balsara = false
+[self_gravity]
+softening = 100.0
+gravitational_constant = 1
+[damping]
+timescale = 500
+[materials.0]
+gamma = 1.4
+)", "s.toml", ".");
+  ASSERT_TRUE(s.hydro && s.artificial_viscosity && s.self_gravity && s.damping && s.box);
+  EXPECT_EQ(s.hydro->kernel, kernels::KernelType::cubic_spline);
+  EXPECT_EQ(s.artificial_viscosity->alpha, 1.5);
+  EXPECT_EQ(s.artificial_viscosity->beta, 2.0);
+  EXPECT_FALSE(s.artificial_viscosity->balsara);
+  EXPECT_FALSE(s.self_gravity->kernel_softening);
+  EXPECT_EQ(s.self_gravity->fixed_softening, 100.0);
+  EXPECT_EQ(s.box->periodic[1], 0.5);
+  ASSERT_EQ(s.materials.count(0), 1u);
+  EXPECT_EQ(s.materials.at(0)[0].first, "gamma");
+  EXPECT_EQ(s.effects(), (std::vector<std::string>{"hydro", "artificial_viscosity",
+                                                    "self_gravity", "damping"}));
+}
+
+TEST(Scene, MisspeltSectionOrKeyNamesTheKnownOnes) {
+  EXPECT_NE(error_of("[run]\nt_end = 1\n[hydr]\neta = 1\n").find("unknown section [hydr] (known: "),
+            std::string::npos);
+  const std::string e = error_of("[run]\nt_end = 1\n[hydro]\netaa = 1\n");
+  EXPECT_NE(e.find("[hydro] unknown key 'etaa' (known: kernel, eta, cfl"), std::string::npos) << e;
+}
+
+TEST(Scene, BadValuesAreNamed) {
+  EXPECT_NE(error_of("[run]\nt_end = \"soon\"\n").find("[run] t_end must be a number"),
+            std::string::npos);
+  EXPECT_NE(error_of("[run]\n").find("[run] t_end is required"), std::string::npos);
+  EXPECT_NE(error_of("[run]\nt_end = 1\n[hydro]\nkernel = \"quartic\"\n").find("[hydro] kernel"),
+            std::string::npos);
+  EXPECT_NE(error_of("[run]\nt_end = 1\n[artificial_viscosity]\n").find("needs [hydro]"),
+            std::string::npos);
+  const std::string syntax = error_of("[run\nt_end = 1\n");
+  EXPECT_NE(syntax.find("not valid TOML"), std::string::npos);
+  EXPECT_EQ(syntax.find('\n'), std::string::npos);  // one line
+}
+
+TEST(Scene, SetOverridesAnyEntry) {
+  const Scene s = parse_scene("[run]\nt_end = 1\n[hydro]\neta = 1.2\n", "s.toml", ".",
+                              {"hydro.eta=1.5", "hydro.kernel=wendland_c4", "run.t_end=3",
+                               "self_gravity.opening_angle=0.7", "materials.101.rho0=2700"});
+  EXPECT_EQ(s.hydro->eta, 1.5);
+  EXPECT_EQ(s.hydro->kernel, kernels::KernelType::wendland_c4);
+  EXPECT_EQ(s.run.t_end, 3.0);
+  ASSERT_TRUE(s.self_gravity);
+  EXPECT_EQ(s.self_gravity->opening_angle, 0.7);
+  EXPECT_EQ(s.materials.at(101)[0].second, "2700");
+  EXPECT_THROW(parse_scene("[run]\nt_end = 1\n", "s", ".", {"hydr.eta=1"}), UsageError);
+  EXPECT_THROW(parse_scene("[run]\nt_end = 1\n", "s", ".", {"hydro.etaa=1"}), UsageError);
+  EXPECT_THROW(parse_scene("[run]\nt_end = 1\n", "s", ".", {"hydro"}), UsageError);
+}
+
+}  // namespace
+}  // namespace sph::scene
