@@ -12,6 +12,7 @@
 #include <optional>
 #include <sstream>
 
+#include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
 #include "sph/core/phase_timer.hpp"
 #include "sph/core/sfc.hpp"
@@ -101,6 +102,7 @@ class Simulation {
     if (!resumed_) {
       derivatives();
       check_state("initial state");
+      if (options_.progress) warn_about_scales();
       initial_ = measure(p_);
       next_snapshot_time_ = time_;
       write_due_snapshot();
@@ -392,6 +394,37 @@ class Simulation {
     }
   }
 
+  // PRODUCT.md: warn where the scene's scales say an omitted effect matters or an included
+  // one does not. The measure is the ratio of the gravitational to the pressure/sound-speed
+  // scale, G M / (R c^2), with c the mass-weighted mean sound speed: above 1e-2 gravity
+  // shapes the flow within a sound-crossing time; below 1e-6 it is negligible there.
+  void warn_about_scales() const {
+    if (!scene_.hydro || p_.empty()) return;
+    const auto m = p_.real(Field::mass);
+    const auto c = p_.real(Field::sound_speed);
+    double mass = 0, c2 = 0;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      mass += m[i];
+      c2 += m[i] * c[i] * c[i];
+    }
+    c2 /= mass;
+    const double radius = 0.5 * extent();
+    if (!(c2 > 0) || !(radius > 0)) return;
+    const double G = scene_.self_gravity ? scene_.self_gravity->gravitational_constant
+                                         : constants::G;
+    const double ratio = G * mass / (radius * c2);
+    std::ostringstream m_text;
+    m_text.precision(3);
+    m_text << "G M / (R c^2) = " << ratio << " (M = " << mass << " kg, R = " << radius
+           << " m, c = " << std::sqrt(c2) << " m/s)";
+    if (!scene_.self_gravity && ratio > 1e-2)
+      std::fprintf(stderr, "%s: warning: no [self_gravity] although it matters here: %s\n",
+                   options_.program.c_str(), m_text.str().c_str());
+    if (scene_.self_gravity && ratio < 1e-6)
+      std::fprintf(stderr, "%s: warning: [self_gravity] is on but negligible here: %s\n",
+                   options_.program.c_str(), m_text.str().c_str());
+  }
+
   // ---- loud numerical trouble ------------------------------------------------------
   void check_state(const char* when) {
     const std::size_t n = p_.size();
@@ -502,7 +535,7 @@ class Simulation {
 
   void write_due_snapshot() {
     if (time_ < next_snapshot_time_ * (1 - 1e-12) && time_ < scene_.run.t_end * (1 - 1e-14)) return;
-    if (time_ >= next_snapshot_time_ * (1 - 1e-12) || time_ >= scene_.run.t_end * (1 - 1e-14)) {
+    {
       write_snapshot_now();
       const double every = scene_.run.snapshot_every;
       next_snapshot_time_ = every > 0 ? next_snapshot_time_ + every : scene_.run.t_end;
