@@ -69,7 +69,7 @@ for name, edit in [("nan.h5", lambda f: f["PartType0/InternalEnergies"].__setite
                    ("dup.h5", lambda f: f["PartType0/ParticleIDs"].__setitem__(5, 1)),
                    ("mat.h5", lambda f: f["PartType0/MaterialIDs"].__setitem__(2, 777)),
                    ("mass.h5", lambda f: f["PartType0/Masses"].__setitem__(0, -1.0)),
-                   ("noh.h5", lambda f: f["PartType0"].__delitem__("SmoothingLengths"))]:
+                   ("noh.h5", lambda f: [f["PartType0"].__delitem__(k) for k in ("SmoothingLengths", "SmoothingLength")])]:
     shutil.copy("file.h5", name)
     with h5py.File(name, "r+") as f:
         edit(f)

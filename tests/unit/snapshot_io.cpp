@@ -97,6 +97,10 @@ TEST(SnapshotIO, WritesSwiftHeaderAndUnits) {
     EXPECT_GT(H5Lexists(f, (std::string("/PartType0/") + name).c_str(), H5P_DEFAULT), 0)
         << name;
   }
+  // SWIFT's IC reader looks for the singular names: they are there too (hard links).
+  for (const char* name : {"SmoothingLength", "InternalEnergy", "Density", "Pressure"})
+    EXPECT_GT(H5Lexists(f, (std::string("/PartType0/") + name).c_str(), H5P_DEFAULT), 0)
+        << name;
   // MaterialIDs are 32-bit integers, as SWIFT writes and reads them.
   hid_t d = H5Dopen2(f, "/PartType0/MaterialIDs", H5P_DEFAULT);
   hid_t t = H5Dget_type(d);
@@ -204,7 +208,7 @@ TEST(SnapshotBadInput, MissingRequiredDataset) {
   test::TempDir dir;
   EXPECT_NE(damaged(dir, "del f['PartType0/Masses']").find("required dataset /PartType0/Masses is missing"),
             std::string::npos);
-  EXPECT_NE(damaged(dir, "del f['PartType0/SmoothingLengths']")
+  EXPECT_NE(damaged(dir, "del f['PartType0/SmoothingLengths']\ndel f['PartType0/SmoothingLength']")
                 .find("/PartType0/SmoothingLengths (or SmoothingLength) is missing"),
             std::string::npos);
   EXPECT_NE(damaged(dir, "del f['PartType0']").find("no particle group /PartType0"),

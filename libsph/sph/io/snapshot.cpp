@@ -199,7 +199,16 @@ void write_contents(hid_t file, const Snapshot& s, const std::vector<Field>& ext
     return std::find(list.begin(), list.end(), f) != list.end();
   };
   for (Field f : p.fields())
-    if ((info(f).written || listed(extra, f)) && !listed(excluded, f)) write_field(group, p, f);
+    if ((info(f).written || listed(extra, f)) && !listed(excluded, f)) {
+      write_field(group, p, f);
+      // SWIFT reads ICs by the singular names (SmoothingLength, InternalEnergy, Density):
+      // a hard link under that name makes every file a valid SWIFT IC at no cost in space.
+      const FieldInfo& fi = info(f);
+      if (!fi.ic_name.empty() &&
+          H5Lcreate_hard(group, std::string(fi.swift_name).c_str(), group,
+                         std::string(fi.ic_name).c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
+        throw std::runtime_error("HDF5: cannot link " + std::string(fi.ic_name));
+    }
 }
 
 // ---- reading helpers ------------------------------------------------------------------
