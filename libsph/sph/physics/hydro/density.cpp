@@ -15,10 +15,29 @@ namespace {
 constexpr double search_margin = 1.25;
 constexpr int max_newton_iterations = 50;
 
-struct Candidate {
-  double r;
-  double dx, dy, dz;
-  std::uint32_t j;
+// gcc vectorises the candidate loops below under `omp simd` (the kernels' polynomial branches
+// become masked selects); clang 14 cannot and warns, so it gets no pragma (as in gravity/).
+#if defined(__clang__)
+#define SPH_DENSITY_SIMD(...)
+#else
+#define SPH_DENSITY_SIMD(...) _Pragma(#__VA_ARGS__)
+#endif
+
+// Per-thread work arrays. A group's candidates are gathered once into contiguous arrays
+// (structure of arrays, SWIFT/SPH-EXA style) so that the per-particle distance loop streams
+// and vectorises; each particle then keeps the candidates within its search radius, in
+// candidate (ascending) order, with r computed once: every Newton iteration only evaluates
+// the kernel polynomial over that short list.
+struct Work {
+  std::vector<std::uint32_t> cand_idx, stack;
+  std::vector<double> gx, gy, gz, gm;           // group candidates
+  std::vector<double> tr2;                      // r^2 to each group candidate (per i)
+  std::vector<double> r, m, dx, dy, dz;         // kept candidates of particle i
+  std::vector<std::uint32_t> j;
+  void reserve_group(std::size_t c) {
+    for (auto* v : {&gx, &gy, &gz, &gm, &tr2, &r, &m, &dx, &dy, &dz}) v->resize(c);
+    j.resize(c);
+  }
 };
 
 template <class K, int Dim>
@@ -30,30 +49,40 @@ struct DensitySolver {
   const tree::Boundary& boundary;
   const scene::HydroConfig& cfg;
 
+  // sum_j m_j f(q_j) and sum_j m_j (d f + q f') over the kept list at smoothing length hh;
+  // rho = C H^-d sum m f and d rho/dh = -C H^-d / h sum m (d f + q f') (kernel_eval.hpp).
+  static void sums(const Work& w, std::size_t nc, double hh, double& rho_sum,
+                   double& drho_dh) {
+    const double h_inv = 1.0 / hh;
+    const double H_inv = h_inv * (1.0 / K::gamma);
+    const double c = K::norm * kernels::detail::ipow<Dim>(H_inv);
+    const double* r = w.r.data();
+    const double* mm = w.m.data();
+    double sf = 0, sg = 0;
+    SPH_DENSITY_SIMD(omp simd reduction(+ : sf, sg))
+    for (std::size_t k = 0; k < nc; ++k) {
+      const double q = r[k] * H_inv;
+      const double f = K::f(q), df = K::df(q);
+      sf += mm[k] * f;
+      sg += mm[k] * (Dim * f + q * df);
+    }
+    rho_sum = c * sf;
+    drho_dh = -c * h_inv * sg;
+  }
+
   // Returns false if h_i would need a search radius beyond `search_radius`.
-  bool solve(std::uint32_t i, const std::vector<Candidate>& cand, double search_radius,
+  bool solve(std::uint32_t i, const Work& w, std::size_t nc, double search_radius,
              std::size_t& iterations, std::size_t& pairs, std::size_t& clamped) {
     const double mi = m[i];
     double hi = h[i];
     double rho_sum = 0, drho_dh = 0;
-    auto sums = [&](double hh) {
-      rho_sum = 0;
-      drho_dh = 0;
-      const double H = K::gamma * hh;
-      for (const Candidate& c : cand) {
-        if (c.r >= H) continue;
-        const kernels::KernelValue w = kernels::kernel_eval<K>(c.r, hh);
-        rho_sum += m[c.j] * w.W;
-        drho_dh += m[c.j] * w.dWdh;
-      }
-    };
     bool converged = cfg.fixed_h;
     std::size_t it = 0;
     const double h_lo = std::max(cfg.h_min, 0.0), h_hi = cfg.h_max;
     bool at_bound = false;
     while (!converged && it < max_newton_iterations) {
       ++it;
-      sums(hi);
+      sums(w, nc, hi, rho_sum, drho_dh);
       const double rho_h = mi * std::pow(cfg.eta / hi, Dim);
       const double f = rho_sum - rho_h;
       const double df = drho_dh + Dim * rho_h / hi;
@@ -88,23 +117,37 @@ struct DensitySolver {
     // Final sums at the converged h, with div v and curl v (Monaghan 1992, eq. 4.x forms:
     // div v_i = -1/(Omega rho) sum m_j v_ij . grad W_ij).
     const double H = K::gamma * hi;
-    double rs = 0, dr = 0, div = 0, cx = 0, cy = 0, cz = 0;
+    const double h_inv = 1.0 / hi;
+    const double H_inv = h_inv * (1.0 / K::gamma);
+    const double cW = K::norm * kernels::detail::ipow<Dim>(H_inv);
+    const double vxi = v.x[i], vyi = v.y[i], vzi = v.z[i];
+    double sf = 0, sg = 0, div = 0, cx = 0, cy = 0, cz = 0;
     std::int64_t count = 0;
-    for (const Candidate& c : cand) {
-      if (c.r >= H) continue;
+    for (std::size_t k = 0; k < nc; ++k) {
+      const double r = w.r[k];
+      if (r >= H) continue;
       ++count;
-      const kernels::KernelValue w = kernels::kernel_eval<K>(c.r, hi);
-      rs += m[c.j] * w.W;
-      dr += m[c.j] * w.dWdh;
-      if (c.r > 0) {
-        const double f = m[c.j] * w.dWdr / c.r;  // grad_i W = dW/dr r_ij / r
-        const double vx = v.x[i] - v.x[c.j], vy = v.y[i] - v.y[c.j], vz = v.z[i] - v.z[c.j];
-        div += f * (vx * c.dx + vy * c.dy + vz * c.dz);
-        cx += f * (vy * c.dz - vz * c.dy);
-        cy += f * (vz * c.dx - vx * c.dz);
-        cz += f * (vx * c.dy - vy * c.dx);
+      const double q = r * H_inv;
+      const double f = K::f(q), dfq = K::df(q);
+      const double mj = w.m[k];
+      sf += mj * f;
+      sg += mj * (Dim * f + q * dfq);
+      if (r > 0) {
+        const std::uint32_t j = w.j[k];
+        const double fr = mj * dfq / r;  // grad_i W = dW/dr r_ij / r, dW/dr = C H^-(d+1) f'
+        const double vx = vxi - v.x[j], vy = vyi - v.y[j], vz = vzi - v.z[j];
+        div += fr * (vx * w.dx[k] + vy * w.dy[k] + vz * w.dz[k]);
+        cx += fr * (vy * w.dz[k] - vz * w.dy[k]);
+        cy += fr * (vz * w.dx[k] - vx * w.dz[k]);
+        cz += fr * (vx * w.dy[k] - vy * w.dx[k]);
       }
     }
+    const double cD = cW * H_inv;  // dW/dr = cD f'
+    div *= cD;
+    cx *= cD;
+    cy *= cD;
+    cz *= cD;
+    const double rs = cW * sf, dr = -cW * h_inv * sg;
     pairs += static_cast<std::size_t>(count);
     rho[i] = rs;
     const double om = cfg.fixed_h ? 1.0 : 1.0 + hi / (Dim * rs) * dr;
@@ -135,6 +178,9 @@ DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::Hydro
   search.build(solver.x, cp.real(Field::smoothing_length), factor);
   std::vector<std::uint32_t> groups(search.group_count());
   for (std::size_t g = 0; g < groups.size(); ++g) groups[g] = static_cast<std::uint32_t>(g);
+  const tree::Boundary& b = solver.boundary;
+  const bool px = b.periodic[0], py = b.periodic[1], pz = b.periodic[2];
+  const double Lx = b.length[0], Ly = b.length[1], Lz = b.length[2];
 
   while (!groups.empty()) {
     ++stats.passes;
@@ -143,25 +189,58 @@ DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::Hydro
     const auto ng = static_cast<std::int64_t>(groups.size());
 #pragma omp parallel reduction(max : max_it) reduction(+ : pairs, clamped)
     {
-      std::vector<std::uint32_t> cand_idx, stack;
-      std::vector<Candidate> cand;
+      Work w;
 #pragma omp for schedule(dynamic, 4)
-      for (std::int64_t k = 0; k < ng; ++k) {
-        const std::uint32_t g = groups[static_cast<std::size_t>(k)];
-        search.candidates(g, tree::NeighbourMode::gather, cand_idx, stack);
+      for (std::int64_t kk = 0; kk < ng; ++kk) {
+        const std::uint32_t g = groups[static_cast<std::size_t>(kk)];
+        search.candidates(g, tree::NeighbourMode::gather, w.cand_idx, w.stack);
+        const std::size_t nc_all = w.cand_idx.size();
+        if (w.gx.size() < nc_all) w.reserve_group(nc_all + nc_all / 4);
+        for (std::size_t k = 0; k < nc_all; ++k) {
+          const std::uint32_t j = w.cand_idx[k];
+          w.gx[k] = solver.x.x[j];
+          w.gy[k] = solver.x.y[j];
+          w.gz[k] = solver.x.z[j];
+          w.gm[k] = solver.m[j];
+        }
         const tree::Node& node = search.group(g);
         for (std::uint32_t i = node.first; i < node.last; ++i) {
           if (!pending[i]) continue;
           const double search_radius = factor * solver.h[i];
-          cand.clear();
-          for (std::uint32_t j : cand_idx) {
-            const double dx = solver.boundary.min_image(solver.x.x[i] - solver.x.x[j], 0);
-            const double dy = solver.boundary.min_image(solver.x.y[i] - solver.x.y[j], 1);
-            const double dz = solver.boundary.min_image(solver.x.z[i] - solver.x.z[j], 2);
-            const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-            if (r < search_radius) cand.push_back({r, dx, dy, dz, j});
+          const double sr2 = search_radius * search_radius;
+          const double xi = solver.x.x[i], yi = solver.x.y[i], zi = solver.x.z[i];
+          // Separations (minimum image, as Boundary::min_image) to every group candidate.
+          double* tr2 = w.tr2.data();
+          const double *gx = w.gx.data(), *gy = w.gy.data(), *gz = w.gz.data();
+          SPH_DENSITY_SIMD(omp simd)
+          for (std::size_t k = 0; k < nc_all; ++k) {
+            double dx = xi - gx[k], dy = yi - gy[k], dz = zi - gz[k];
+            if (px) dx = dx > 0.5 * Lx ? dx - Lx : (dx < -0.5 * Lx ? dx + Lx : dx);
+            if (py) dy = dy > 0.5 * Ly ? dy - Ly : (dy < -0.5 * Ly ? dy + Ly : dy);
+            if (pz) dz = dz > 0.5 * Lz ? dz - Lz : (dz < -0.5 * Lz ? dz + Lz : dz);
+            tr2[k] = dx * dx + dy * dy + dz * dz;
           }
-          if (solver.solve(i, cand, search_radius, max_it, pairs, clamped)) pending[i] = 0;
+          // Keep those within the search radius, in candidate order (branch-free compaction).
+          std::size_t nc = 0;
+          for (std::size_t k = 0; k < nc_all; ++k) {
+            w.r[nc] = tr2[k];
+            w.j[nc] = static_cast<std::uint32_t>(k);
+            nc += tr2[k] < sr2 ? 1u : 0u;
+          }
+          for (std::size_t k = 0; k < nc; ++k) {
+            const std::uint32_t kg = w.j[k];
+            double dx = xi - gx[kg], dy = yi - gy[kg], dz = zi - gz[kg];
+            if (px) dx = dx > 0.5 * Lx ? dx - Lx : (dx < -0.5 * Lx ? dx + Lx : dx);
+            if (py) dy = dy > 0.5 * Ly ? dy - Ly : (dy < -0.5 * Ly ? dy + Ly : dy);
+            if (pz) dz = dz > 0.5 * Lz ? dz - Lz : (dz < -0.5 * Lz ? dz + Lz : dz);
+            w.dx[k] = dx;
+            w.dy[k] = dy;
+            w.dz[k] = dz;
+            w.r[k] = std::sqrt(w.r[k]);
+            w.m[k] = w.gm[kg];
+            w.j[k] = w.cand_idx[kg];
+          }
+          if (solver.solve(i, w, nc, search_radius, max_it, pairs, clamped)) pending[i] = 0;
         }
       }
     }

@@ -8,6 +8,14 @@
 #include "sph/kernels/kernel_eval.hpp"
 #include "sph/physics/hydro/pair_terms.hpp"
 
+// gcc vectorises the pair loops below under `omp simd`; clang 14 cannot (selects between
+// polynomial branches) and warns, so it gets no pragma (as in gravity/).
+#if defined(__clang__)
+#define SPH_FORCE_SIMD(...)
+#else
+#define SPH_FORCE_SIMD(...) _Pragma(#__VA_ARGS__)
+#endif
+
 namespace sph::physics {
 namespace {
 
@@ -46,65 +54,143 @@ ForceStats run(Particles& p, tree::NeighbourSearch& search, const ForceConfig& c
   const bool conduct = cfg.conductivity != nullptr;
 
   search.update_support(h, K::gamma);
+  const bool px = boundary.periodic[0], py = boundary.periodic[1], pz = boundary.periodic[2];
+  const double Lx = boundary.length[0], Ly = boundary.length[1], Lz = boundary.length[2];
+  // dW/dr(h) = norm H^-(d+1) f'(r/H), H = gamma h (kernel_eval.hpp): the h-dependent factors,
+  // once per particle instead of once per pair.
+  std::vector<double> H_inv(n), dW_norm(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    H_inv[i] = 1.0 / (K::gamma * h[i]);
+    dW_norm[i] = K::norm * kernels::detail::ipow<K::dim + 1>(H_inv[i]);
+  }
   std::size_t pairs = 0;
-  search.for_each_group(tree::NeighbourMode::symmetric, [&](std::uint32_t first,
-                                                            std::uint32_t last,
-                                                            std::span<const std::uint32_t> cand) {
-    std::size_t local_pairs = 0;
-    for (std::uint32_t i = first; i < last; ++i) {
-      const double Hi = K::gamma * h[i];
-      double ax = 0, ay = 0, az = 0, dudt = 0, vmax = 0;
-      for (std::uint32_t j : cand) {
-        if (j == i) continue;
-        const double dx = boundary.min_image(x.x[i] - x.x[j], 0);
-        const double dy = boundary.min_image(x.y[i] - x.y[j], 1);
-        const double dz = boundary.min_image(x.z[i] - x.z[j], 2);
-        const double r2 = dx * dx + dy * dy + dz * dz;
-        const double Hj = K::gamma * h[j];
-        const double Hmax = std::max(Hi, Hj);
-        if (r2 >= Hmax * Hmax || r2 == 0) continue;
-        ++local_pairs;
-        const double r = std::sqrt(r2);
-        const double r_inv = 1.0 / r;
-        const double dWi = kernels::kernel_dWdr<K>(r, h[i]) * r_inv;  // grad_i W(h_i) = dWi r_ij
-        const double dWj = kernels::kernel_dWdr<K>(r, h[j]) * r_inv;
-        const double vx = v.x[i] - v.x[j], vy = v.y[i] - v.y[j], vz = v.z[i] - v.z[j];
-        const double vr = vx * dx + vy * dy + vz * dz;
-        double f = p_term[i] * dWi + p_term[j] * dWj;
-        double e = p_term[i] * dWi * vr;
-        const double sig = signal_velocity(c[i], c[j], vr * r_inv);
-        vmax = std::max(vmax, sig);
-        if (viscous || conduct) {
-          const double dW_mean = 0.5 * (dWi + dWj);
-          const double rho_ij = 0.5 * (rho[i] + rho[j]);
-          if (viscous) {
-            const double pi_ij = monaghan_viscosity(vr, r2, 0.5 * (h[i] + h[j]),
-                                                    0.5 * (c[i] + c[j]), rho_ij, alpha, beta,
-                                                    0.5 * (balsara[i] + balsara[j]));
-            f += pi_ij * dW_mean;
-            e += 0.5 * pi_ij * dW_mean * vr;
-          }
-          if (conduct) {
-            // Price 2008, eq. 28: du_i/dt += sum_j m_j alpha_u v_sig^u (u_i - u_j)/rho_ij
-            // r_hat . grad_i W_ij, and r_hat . grad W = dW/dr = dW_mean * r here.
-            e += alpha_u * conductivity_signal(P[i], P[j], rho_ij) * (u[i] - u[j]) / rho_ij *
-                 dW_mean * r;
-          }
-        }
-        ax -= m[j] * f * dx;
-        ay -= m[j] * f * dy;
-        az -= m[j] * f * dz;
-        dudt += m[j] * e;
+#pragma omp parallel reduction(+ : pairs)
+  {
+    // A group's candidates are gathered once into contiguous arrays (SWIFT/SPH-EXA style);
+    // each i keeps those within max(H_i, H_j) (in candidate order) and runs the pair terms
+    // over that short list in a loop the compiler vectorises.
+    std::vector<std::uint32_t> cand, stack, keep;
+    std::vector<double> G[16];
+    std::vector<double> tr2;
+    const auto ng = static_cast<std::int64_t>(search.group_count());
+#pragma omp for schedule(dynamic, 8)
+    for (std::int64_t g = 0; g < ng; ++g) {
+      search.candidates(static_cast<std::size_t>(g), tree::NeighbourMode::symmetric, cand,
+                        stack);
+      const std::size_t nc = cand.size();
+      if (tr2.size() < nc) {
+        for (auto& arr : G) arr.resize(nc + nc / 4);
+        tr2.resize(nc + nc / 4);
+        keep.resize(nc + nc / 4);
       }
-      a.x[i] = ax;
-      a.y[i] = ay;
-      a.z[i] = az;
-      du[i] = dudt;
-      vsig[i] = std::max(vmax, 2.0 * c[i]);
+      double *gx = G[0].data(), *gy = G[1].data(), *gz = G[2].data(), *gvx = G[3].data(),
+             *gvy = G[4].data(), *gvz = G[5].data(), *gh = G[6].data(), *gm = G[7].data(),
+             *gpt = G[8].data(), *gc = G[9].data(), *grho = G[10].data(),
+             *gbal = G[11].data(), *gHi = G[12].data(), *gdW = G[13].data(),
+             *gP = G[14].data(), *gu = G[15].data();
+      for (std::size_t k = 0; k < nc; ++k) {
+        const std::uint32_t j = cand[k];
+        gx[k] = x.x[j];
+        gy[k] = x.y[j];
+        gz[k] = x.z[j];
+        gvx[k] = v.x[j];
+        gvy[k] = v.y[j];
+        gvz[k] = v.z[j];
+        gh[k] = h[j];
+        gm[k] = m[j];
+        gpt[k] = p_term[j];
+        gc[k] = c[j];
+        grho[k] = rho[j];
+        gbal[k] = balsara[j];
+        gHi[k] = H_inv[j];
+        gdW[k] = dW_norm[j];
+        if (conduct) {
+          gP[k] = P[j];
+          gu[k] = u[j];
+        }
+      }
+      const tree::Node& grp = search.group(static_cast<std::size_t>(g));
+      std::size_t local_pairs = 0;
+      for (std::uint32_t i = grp.first; i < grp.last; ++i) {
+        const double xi = x.x[i], yi = x.y[i], zi = x.z[i];
+        const double Hi = K::gamma * h[i], Hi2 = Hi * Hi;
+        // Pass 1: r^2 and the pair support max(H_i, H_j)^2 for every candidate.
+        SPH_FORCE_SIMD(omp simd)
+        for (std::size_t k = 0; k < nc; ++k) {
+          double dx = xi - gx[k], dy = yi - gy[k], dz = zi - gz[k];
+          if (px) dx = dx > 0.5 * Lx ? dx - Lx : (dx < -0.5 * Lx ? dx + Lx : dx);
+          if (py) dy = dy > 0.5 * Ly ? dy - Ly : (dy < -0.5 * Ly ? dy + Ly : dy);
+          if (pz) dz = dz > 0.5 * Lz ? dz - Lz : (dz < -0.5 * Lz ? dz + Lz : dz);
+          const double r2 = dx * dx + dy * dy + dz * dz;
+          const double Hj = K::gamma * gh[k];
+          const double Hmax2 = std::max(Hi2, Hj * Hj);
+          // Interacting pairs keep r^2, the others (and i itself, r = 0) get -1.
+          tr2[k] = (r2 < Hmax2 && r2 != 0) ? r2 : -1.0;
+        }
+        std::size_t nk = 0;
+        for (std::size_t k = 0; k < nc; ++k) {
+          keep[nk] = static_cast<std::uint32_t>(k);
+          nk += tr2[k] > 0 ? 1u : 0u;
+        }
+        local_pairs += nk;
+        // Pass 2: the pair terms over the interacting candidates.
+        const double hi = h[i], vxi = v.x[i], vyi = v.y[i], vzi = v.z[i];
+        const double pti = p_term[i], ci = c[i], rhoi = rho[i], bali = balsara[i];
+        const double Hinv_i = H_inv[i], dWn_i = dW_norm[i], Pi = P[i], ui = u[i];
+        const std::uint32_t* kp = keep.data();
+        double ax = 0, ay = 0, az = 0, dudt = 0, vmax = 0;
+        SPH_FORCE_SIMD(omp simd reduction(+ : ax, ay, az, dudt) reduction(max : vmax))
+        for (std::size_t t = 0; t < nk; ++t) {
+          const std::uint32_t k = kp[t];
+          double dx = xi - gx[k], dy = yi - gy[k], dz = zi - gz[k];
+          if (px) dx = dx > 0.5 * Lx ? dx - Lx : (dx < -0.5 * Lx ? dx + Lx : dx);
+          if (py) dy = dy > 0.5 * Ly ? dy - Ly : (dy < -0.5 * Ly ? dy + Ly : dy);
+          if (pz) dz = dz > 0.5 * Lz ? dz - Lz : (dz < -0.5 * Lz ? dz + Lz : dz);
+          const double r2 = tr2[k];
+          const double r = std::sqrt(r2);
+          const double r_inv = 1.0 / r;
+          // grad_i W(h) = dW/dr(r, h) r_ij / r; f' is zero outside each particle's support.
+          const double dWi = dWn_i * K::df(r * Hinv_i) * r_inv;
+          const double dWj = gdW[k] * K::df(r * gHi[k]) * r_inv;
+          const double vx = vxi - gvx[k], vy = vyi - gvy[k], vz = vzi - gvz[k];
+          const double vr = vx * dx + vy * dy + vz * dz;
+          double f = pti * dWi + gpt[k] * dWj;
+          double e = pti * dWi * vr;
+          const double sig = signal_velocity(ci, gc[k], vr * r_inv);
+          vmax = std::max(vmax, sig);
+          if (viscous || conduct) {
+            const double dW_mean = 0.5 * (dWi + dWj);
+            const double rho_ij = 0.5 * (rhoi + grho[k]);
+            if (viscous) {
+              const double pi_ij = monaghan_viscosity(vr, r2, 0.5 * (hi + gh[k]),
+                                                      0.5 * (ci + gc[k]), rho_ij, alpha, beta,
+                                                      0.5 * (bali + gbal[k]));
+              f += pi_ij * dW_mean;
+              e += 0.5 * pi_ij * dW_mean * vr;
+            }
+            if (conduct) {
+              // Price 2008, eq. 28: du_i/dt += sum_j m_j alpha_u v_sig^u (u_i - u_j)/rho_ij
+              // r_hat . grad_i W_ij, and r_hat . grad W = dW/dr = dW_mean * r here.
+              e += alpha_u * conductivity_signal(Pi, gP[k], rho_ij) * (ui - gu[k]) / rho_ij *
+                   dW_mean * r;
+            }
+          }
+          const double mj = gm[k];
+          ax -= mj * f * dx;
+          ay -= mj * f * dy;
+          az -= mj * f * dz;
+          dudt += mj * e;
+        }
+        a.x[i] = ax;
+        a.y[i] = ay;
+        a.z[i] = az;
+        du[i] = dudt;
+        vsig[i] = std::max(vmax, 2.0 * c[i]);
+      }
+      pairs += local_pairs;
     }
-#pragma omp atomic
-    pairs += local_pairs;
-  });
+  }
   return {pairs};
 }
 
