@@ -121,6 +121,19 @@ void NeighbourSearch::candidates(std::size_t g, NeighbourMode mode,
       d2 += gap * gap;
     }
     if (d2 >= r * r) continue;
+    // Whole node within reach: its farthest point from the group box (direct separation, an
+    // upper bound of every per-particle gap below, images included) is closer than hg, which
+    // every particle's test radius is at least. Take its range as is: the same candidates,
+    // in the same order, without the per-particle tests.
+    double f2 = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double far = std::max(grp.hi[c] - nd.lo[c], nd.hi[c] - grp.lo[c]);
+      f2 += far * far;
+    }
+    if (f2 < hg * hg) {
+      for (std::uint32_t j = nd.first; j < nd.last; ++j) out.push_back(j);
+      continue;
+    }
     if (nd.leaf()) {
       // Point-to-group-box distance is a lower bound of |r_ij| for every i in the group.
       for (std::uint32_t j = nd.first; j < nd.last; ++j) {
