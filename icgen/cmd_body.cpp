@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "sph/app/subcommands.hpp"
@@ -11,6 +12,7 @@
 #include "sph/icgen/body.hpp"
 #include "sph/icgen/profile.hpp"
 #include "sph/icgen/profile_options.hpp"
+#include "sph/icgen/relax.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/kernels/kernel_type.hpp"
 
@@ -29,6 +31,8 @@ struct BodyArgs {
   double eta = 1.487;
   std::uint64_t seed = 1;
   bool relax = false;
+  sph::icgen::RelaxOptions relax_options;
+  bool quiet = false;
   std::string output;
 };
 
@@ -43,14 +47,20 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
   cmd->add_option("--kernel", a->kernel, "kernel the body is meant for (recorded)");
   cmd->add_option("--eta", a->eta, "h = eta (m/rho)^(1/3); 1.487: ~100 neighbours for Wendland C2");
   cmd->add_option("--seed", a->seed, "seed of the shells' random rotations");
-  cmd->add_flag("--relax", a->relax, "settle the body (not available yet)");
+  cmd->add_flag("--relax", a->relax,
+                "settle the body with libsph (hydro, AV, self-gravity, velocity damping with u "
+                "held) and report its quality on standard error");
+  cmd->add_option("--relax-time", a->relax_options.relax_time,
+                  "settling time in dynamical times sqrt(R^3/(G M)); 8: the slow global modes, "
+                  "damped about critically, and the particle noise both decay by ~e^-8")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--relax-damping", a->relax_options.damping_timescale,
+                  "damping timescale in dynamical times (0.5: the fundamental modes about "
+                  "critically damped)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--quiet", a->quiet, "no progress lines while relaxing");
   cmd->add_option("-o,--output", a->output, "snapshot file, '-' = standard output")->required();
   cmd->callback([a] {
-    if (a->relax)
-      throw sph::InputError("--relax",
-                            "not available yet: relaxation needs self-gravity in sphrun; place "
-                            "without --relax and settle the body with a sphrun scene that has "
-                            "[self_gravity] and [damping]");
     const auto kernel = sph::kernels::parse_kernel_type(a->kernel);
     const auto t0 = std::chrono::steady_clock::now();
     const sph::icgen::ProfileSpec spec = a->profile.spec();
@@ -63,6 +73,14 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
     const sph::icgen::BodyLayout layout = sph::icgen::plan_body_shells(p, a->particles);
     sph::io::Snapshot snap;
     snap.particles = sph::icgen::place_body(p, layout, o);
+    std::optional<sph::icgen::RelaxReport> relaxed;
+    if (a->relax) {
+      if (kernel != sph::kernels::KernelType::wendland_c2)
+        throw sph::InputError("--kernel", "--relax settles with wendland_c2 (got " + a->kernel + ")");
+      a->relax_options.eta = a->eta;
+      a->relax_options.progress = !a->quiet;
+      relaxed = sph::icgen::relax_body(snap.particles, p, layout, a->relax_options);
+    }
     const auto t2 = std::chrono::steady_clock::now();
     const double box = 4.0 * p.radius;
     snap.header.box_size = {box, box, box};
@@ -93,17 +111,32 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
         {"body:kernel", std::string(sph::kernels::kernel_name(kernel))},
         {"body:eta", g(a->eta)},
         {"body:seed", std::to_string(a->seed)},
-        {"body:relaxed", "false"},
+        {"body:relaxed", relaxed ? "true" : "false"},
     };
+    if (relaxed) {
+      const sph::icgen::RelaxReport& r = *relaxed;
+      snap.parameters.insert(
+          snap.parameters.end(),
+          {{"relax:time_dynamical", g(a->relax_options.relax_time)},
+           {"relax:damping_dynamical", g(a->relax_options.damping_timescale)},
+           {"relax:t_dyn", g(r.t_dyn)},
+           {"relax:rms_speed_over_vesc", g(r.rms_over_vesc())},
+           {"relax:shells_within_1pc", std::to_string(r.after.shells_within) + "/" +
+                                           std::to_string(r.after.shells_checked)},
+           {"relax:worst_shell_error", g(r.after.worst_error)},
+           {"relax:steps", std::to_string(r.steps)},
+           {"relax:particle_steps", g(r.particle_steps)}});
+      std::cerr << sph::icgen::format_relax_report(r, a->relax_options);
+    }
     sph::io::write_snapshot(a->output, snap);
     const auto t3 = std::chrono::steady_clock::now();
     auto sec = [](auto d) { return std::chrono::duration<double>(d).count(); };
     char line[320];
     std::snprintf(line, sizeof line,
                   "icgen: body: %zu particles (%zu requested) in %zu shells, M = %.6g kg, "
-                  "R = %.6g km; profile %.2f s, placement %.2f s, write %.2f s\n",
+                  "R = %.6g km; profile %.2f s, placement%s %.2f s, write %.2f s\n",
                   layout.particles, a->particles, layout.shells.size(), p.mass, p.radius / 1e3,
-                  sec(t1 - t0), sec(t2 - t1), sec(t3 - t2));
+                  sec(t1 - t0), relaxed ? " and relaxation" : "", sec(t2 - t1), sec(t3 - t2));
     std::cerr << line;
   });
 });

@@ -1,0 +1,288 @@
+// Settling a placed body with libsph's own run loop (relax.hpp for the method and defaults).
+#include "sph/icgen/relax.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <system_error>
+
+#include "sph/core/constants.hpp"
+#include "sph/core/error.hpp"
+#include "sph/core/sfc.hpp"
+#include "sph/integrator/simulation.hpp"
+#include "sph/io/snapshot.hpp"
+#include "sph/kernels/kernel_type.hpp"
+#include "sph/physics/hydro/density.hpp"
+#include "sph/scene/scene.hpp"
+#include "sph/tree/neighbour_search.hpp"
+
+namespace sph::icgen {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string num(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17e", x);  // always a TOML float
+  return buf;
+}
+
+/// The temporary run folder, removed however relax_body leaves.
+struct WorkDir {
+  fs::path path;
+  bool owned = false;
+  explicit WorkDir(const std::string& requested) {
+    if (!requested.empty()) {
+      path = requested;
+      fs::create_directories(path);
+      return;
+    }
+    std::string pattern = (fs::temp_directory_path() / "icgen-relax-XXXXXX").string();
+    if (!mkdtemp(pattern.data()))
+      throw InputError("icgen body --relax", "cannot create a temporary folder " + pattern);
+    path = pattern;
+    owned = true;
+  }
+  ~WorkDir() {
+    std::error_code ec;
+    if (owned) fs::remove_all(path, ec);
+  }
+  WorkDir(const WorkDir&) = delete;
+  WorkDir& operator=(const WorkDir&) = delete;
+};
+
+std::array<double, 3> centre_of_mass(const Particles& p) {
+  const auto x = p.vec(Field::position);
+  const auto m = p.real(Field::mass);
+  double c[3] = {0, 0, 0}, mt = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (int k = 0; k < 3; ++k) c[k] += m[i] * x[k][i];
+    mt += m[i];
+  }
+  return {c[0] / mt, c[1] / mt, c[2] / mt};
+}
+
+double rms_speed(const Particles& p) {
+  const auto v = p.vec(Field::velocity);
+  const auto m = p.real(Field::mass);
+  double mv[3] = {0, 0, 0}, mt = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (int k = 0; k < 3; ++k) mv[k] += m[i] * v[k][i];
+    mt += m[i];
+  }
+  // About the centre-of-mass velocity: a drifting body is not an unsettled one.
+  double s = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int k = 0; k < 3; ++k) s += std::pow(v[k][i] - mv[k] / mt, 2);
+  return std::sqrt(s / static_cast<double>(std::max<std::size_t>(p.size(), 1)));
+}
+
+/// SPH density of a copy of the placed body (what sphrun's first step would see).
+Particles with_sph_density(const Particles& body, double eta) {
+  Particles p = body;
+  sort_by_morton(p);
+  for (Field f : {Field::grad_h, Field::velocity_divergence, Field::velocity_curl,
+                  Field::neighbour_count})
+    p.require(f);
+  tree::NeighbourSearch search;
+  scene::HydroConfig cfg;
+  cfg.eta = eta;
+  physics::compute_density(p, search, cfg, 3);
+  return p;
+}
+
+}  // namespace
+
+ShellQuality shell_density_quality(const Particles& p, const Profile& profile,
+                                   const BodyLayout& layout, double criterion,
+                                   double kernel_gamma) {
+  ShellQuality q;
+  const std::size_t ns = layout.shells.size();
+  if (ns < 2 || p.empty()) return q;
+  const auto c = centre_of_mass(p);
+  const auto x = p.vec(Field::position);
+  const auto rho = p.real(Field::density);
+  const auto h = p.real(Field::smoothing_length);
+  const auto mat = p.integer(Field::material_id);
+  std::vector<double> outer(ns);
+  for (std::size_t s = 0; s < ns; ++s) outer[s] = layout.shells[s].r_outer;
+  std::vector<double> sum_sph(ns, 0), sum_ref(ns, 0), sum_h(ns, 0), sum_r(ns, 0);
+  std::vector<std::size_t> count(ns, 0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = std::sqrt(std::pow(x.x[i] - c[0], 2) + std::pow(x.y[i] - c[1], 2) +
+                               std::pow(x.z[i] - c[2], 2));
+    std::size_t s = static_cast<std::size_t>(std::upper_bound(outer.begin(), outer.end(), r) -
+                                             outer.begin());
+    s = std::min(s, ns - 1);
+    // The particle's own layer: its material's (the shell's, if several layers share it).
+    int layer = layout.shells[s].layer;
+    if (profile.material_ids[static_cast<std::size_t>(layer)] != mat[i])
+      for (std::size_t l = 0; l < profile.material_ids.size(); ++l)
+        if (profile.material_ids[l] == mat[i]) {
+          layer = static_cast<int>(l);
+          break;
+        }
+    sum_sph[s] += rho[i];
+    sum_ref[s] += profile.at(r, layer).rho;
+    sum_h[s] += h[i];
+    sum_r[s] += r;
+    ++count[s];
+  }
+  double worst = -1;
+  for (std::size_t s = 0; s + 1 < ns; ++s) {
+    if (count[s] == 0) continue;
+    const double err = sum_sph[s] / sum_ref[s] - 1;
+    const bool ok = std::abs(err) <= criterion;
+    ++q.shells_checked;
+    q.shells_within += ok;
+    q.radius.push_back(sum_r[s] / static_cast<double>(count[s]));
+    q.error.push_back(err);
+    q.layer.push_back(layout.shells[s].layer);
+    const double H = kernel_gamma * sum_h[s] / static_cast<double>(count[s]);
+    const BodyShell& sh = layout.shells[s];
+    bool interior = profile.radius - sh.r_outer > H;
+    for (std::size_t l = 0; l + 1 < profile.layer_radii.size(); ++l) {
+      const double rb = profile.layer_radii[l];
+      if (sh.r_inner - H < rb && rb < sh.r_outer + H) interior = false;
+    }
+    if (interior) {
+      ++q.interior_checked;
+      q.interior_within += ok;
+    }
+    if (std::abs(err) > worst) {
+      worst = std::abs(err);
+      q.worst_error = err;
+      q.worst_radius = sum_r[s] / static_cast<double>(count[s]);
+      q.worst_layer = sh.layer;
+    }
+  }
+  return q;
+}
+
+RelaxReport relax_body(Particles& body, const Profile& profile, const BodyLayout& layout,
+                       const RelaxOptions& o) {
+  if (!(o.relax_time > 0))
+    throw InputError("--relax-time", "must be > 0 dynamical times (got " + num(o.relax_time) + ")");
+  if (!(o.damping_timescale > 0))
+    throw InputError("--relax-damping",
+                     "must be > 0 dynamical times (got " + num(o.damping_timescale) + ")");
+  const auto start = std::chrono::steady_clock::now();
+  const double G = constants::G;
+  RelaxReport rep;
+  rep.t_dyn = std::sqrt(std::pow(profile.radius, 3) / (G * profile.mass));
+  rep.v_esc = std::sqrt(2 * G * profile.mass / profile.radius);
+  rep.relax_time = o.relax_time * rep.t_dyn;
+  rep.damping_timescale = o.damping_timescale * rep.t_dyn;
+  const double gamma = kernels::kernel_gamma(kernels::KernelType::wendland_c2, 3);
+  rep.before = shell_density_quality(with_sph_density(body, o.eta), profile, layout,
+                                     o.density_criterion, gamma);
+
+  WorkDir dir(o.work_dir);
+  std::ostringstream t;
+  t << "[run]\n"
+    << "t_end = " << num(rep.relax_time) << "\n"
+    << "output_dir = \"" << dir.path.string() << "\"\n"
+    << "snapshot_every = " << num(rep.t_dyn) << "\n"
+    << "checkpoint_every = 0.0\n"
+    << "[hydro]\nkernel = \"wendland_c2\"\neta = " << num(o.eta) << "\ncfl = " << num(o.cfl)
+    << "\n"
+    << "[artificial_viscosity]\nalpha = " << num(o.av_alpha) << "\nbeta = " << num(o.av_beta)
+    << "\nbalsara = true\n"
+    << "[self_gravity]\nmode = \"tree\"\nopening_angle = " << num(o.opening_angle)
+    << "\nsoftening = \"kernel\"\ngravitational_constant = " << num(G) << "\n"
+    << "[damping]\ntimescale = " << num(rep.damping_timescale)
+    << "\nhold_internal_energy = true\n";
+  const scene::Scene sc = scene::parse_scene(t.str(), "icgen body --relax (built-in scene)",
+                                             dir.path.string());
+  io::Snapshot initial;
+  initial.particles = body;
+  const double box = 4.0 * profile.radius;
+  initial.header.box_size = {box, box, box};
+  initial.header.dimension = 3;
+  integrator::RunOptions ro;
+  ro.progress = o.progress;
+  ro.program = "icgen relax";
+  const integrator::RunSummary sum = integrator::run_scene(sc, std::move(initial), ro);
+  rep.steps = sum.steps;
+  rep.particle_steps = static_cast<double>(sum.steps) * static_cast<double>(body.size());
+
+  std::vector<fs::path> snaps;
+  for (const auto& e : fs::directory_iterator(dir.path)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("snapshot_", 0) == 0 && e.path().extension() == ".h5") snaps.push_back(e.path());
+  }
+  std::sort(snaps.begin(), snaps.end());
+  if (snaps.empty())
+    throw NumericalError("icgen body --relax: the settling run wrote no snapshot in " +
+                         dir.path.string());
+  io::Snapshot last;
+  for (std::size_t k = 1; k < snaps.size(); ++k) {
+    io::Snapshot s = io::read_snapshot(snaps[k].string());
+    rep.rms_history.push_back(rms_speed(s.particles) / rep.v_esc);
+    if (k + 1 == snaps.size()) last = std::move(s);
+  }
+  if (snaps.size() == 1) last = io::read_snapshot(snaps[0].string());
+  rep.rms_speed = rms_speed(last.particles);
+  rep.after = shell_density_quality(last.particles, profile, layout, o.density_criterion, gamma);
+
+  // Still, centred: velocities to zero, centre of mass at the origin.
+  body = std::move(last.particles);
+  const auto c = centre_of_mass(body);
+  auto x = body.vec(Field::position);
+  auto v = body.vec(Field::velocity);
+  for (int k = 0; k < 3; ++k) {
+    for (auto& xi : x[k]) xi -= c[static_cast<std::size_t>(k)];
+    std::fill(v[k].begin(), v[k].end(), 0.0);
+  }
+  rep.rms_met = rep.rms_over_vesc() < o.rms_criterion;
+  rep.density_met = rep.after.shells_within == rep.after.shells_checked;
+  rep.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return rep;
+}
+
+std::string format_relax_report(const RelaxReport& r, const RelaxOptions& o) {
+  char b[1200];
+  std::string s;
+  std::snprintf(b, sizeof b,
+                "icgen: relax: settled %.3g t_dyn (t_dyn = %.4g s, %.4g s) with damping tau = "
+                "%.3g t_dyn, u held; %ld steps, %.4g particle-steps, %.2f s wall\n",
+                o.relax_time, r.t_dyn, r.relax_time, o.damping_timescale, r.steps,
+                r.particle_steps, r.wall_seconds);
+  s += b;
+  std::string hist;
+  for (double h : r.rms_history) {
+    std::snprintf(b, sizeof b, "%s%.2e", hist.empty() ? "" : " ", h);
+    hist += b;
+  }
+  std::snprintf(b, sizeof b,
+                "icgen: relax: RMS speed / v_esc = %.3e (v_esc = %.4g km/s; criterion < %.3g: "
+                "%s); after each t_dyn: %s\n",
+                r.rms_over_vesc(), r.v_esc / 1e3, o.rms_criterion,
+                r.rms_met ? "met" : "NOT met", hist.c_str());
+  s += b;
+  auto shells = [&](const char* what, const ShellQuality& q) {
+    std::snprintf(b, sizeof b,
+                  "icgen: relax: %s: shells (all but the outermost) with mean SPH density "
+                  "within %.3g%% of the profile: %zu/%zu (%.1f%%); interior shells (> H from "
+                  "surface and layer boundaries): %zu/%zu; worst shell r = %.5g km (layer %d) "
+                  "%+.2f%%\n",
+                  what, 100 * o.density_criterion, q.shells_within, q.shells_checked,
+                  100 * q.fraction(), q.interior_within, q.interior_checked, q.worst_radius / 1e3,
+                  q.worst_layer, 100 * q.worst_error);
+    s += b;
+  };
+  shells("placed", r.before);
+  shells("relaxed", r.after);
+  std::snprintf(b, sizeof b, "icgen: relax: density criterion (every shell but the outermost): %s\n",
+                r.density_met ? "met" : "NOT met");
+  s += b;
+  return s;
+}
+
+}  // namespace sph::icgen

@@ -1,0 +1,99 @@
+#pragma once
+// Settling a placed body (`icgen body --relax`, issue 6): the SEA placement (body.hpp) is
+// already close to hydrostatic equilibrium, but SPH's own density differs from the profile at
+// the free surface and across the core-mantle density jump, where the kernel smooths over its
+// support H. Relaxation lets libsph find its own equilibrium there:
+//   hydro (Wendland C2, eta of the body) + artificial viscosity + self-gravity (tree, kernel
+//   softening) + velocity damping dv/dt = -v / tau with u held at each particle's profile value
+//   (damping.hold_internal_energy: viscous heating would otherwise puff the body up),
+// for relax_time dynamical times t_dyn = sqrt(R^3 / (G M)), through integrator::run_scene on a
+// scene built here, in a temporary folder removed afterwards. Then velocities are set to zero
+// and the centre of mass moved to the origin.
+//
+// Why these defaults. A damped mode x'' + x'/tau + w^2 x = 0 decays at rate 1/(2 tau) when it is
+// under-damped (w > 1/(2 tau): the particle-scale noise) and at about w^2 tau when over-damped
+// (the slow global modes). The fundamental radial and l = 2 modes of a planet have
+// w ~ 1 / t_dyn, so tau = 0.5 t_dyn damps them about critically, at rate ~1 / t_dyn, and the
+// noise at rate 1 / t_dyn as well; 8 t_dyn then reduces both by ~e^-8 from the placement's
+// percent-level imbalance. SWIFT's settling runs for an Earth-mass body last ~12 t_dyn
+// (VALIDATION.md), without SEA's head start.
+//
+// Quality (the issue's criteria, measured, never enforced here):
+//  - RMS speed at the end of settling over the escape speed sqrt(2 G M / R): below 1%;
+//  - per shell of the body's SEA layout (except the outermost), the mean SPH density of the
+//    particles whose radius lies in the shell against the mean profile density at those radii
+//    (on the particle's own layer's side of a boundary): within 1%.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "sph/core/particles.hpp"
+#include "sph/icgen/body.hpp"
+#include "sph/icgen/profile.hpp"
+
+namespace sph::icgen {
+
+struct RelaxOptions {
+  double relax_time = 8.0;        ///< in dynamical times t_dyn = sqrt(R^3 / (G M))
+  double damping_timescale = 0.5; ///< tau, in t_dyn
+  double eta = 1.487;             ///< h = eta (m / rho)^(1/3), as placed
+  double cfl = 0.2;               ///< SWIFT's planetary settling value (VALIDATION.md)
+  double av_alpha = 1.0, av_beta = 2.0;  ///< Monaghan (1992), Balsara on (sphrun's defaults)
+  double opening_angle = 0.5;
+  double rms_criterion = 0.01;     ///< RMS speed / v_esc
+  double density_criterion = 0.01; ///< |mean SPH density / profile - 1| per shell
+  bool progress = true;            ///< sphrun-style progress lines on standard error
+  std::string work_dir;            ///< empty: a fresh folder under the system's temp path
+};
+
+struct ShellQuality {
+  std::size_t shells_checked = 0;   ///< every shell holding particles, but the outermost
+  std::size_t shells_within = 0;    ///< of those, mean SPH density within the criterion
+  std::size_t interior_checked = 0; ///< shells farther than one kernel support H from the
+  std::size_t interior_within = 0;  ///< surface and every layer boundary
+  double worst_error = 0;           ///< signed mean density error of the worst shell
+  double worst_radius = 0;          ///< its particles' radius, m
+  int worst_layer = 0;
+  /// Per checked shell, innermost first: its particles' mean radius (m), layer, signed error.
+  std::vector<double> radius, error;
+  std::vector<int> layer;
+  double fraction() const {
+    return shells_checked ? static_cast<double>(shells_within) / static_cast<double>(shells_checked)
+                          : 0.0;
+  }
+  double interior_fraction() const {
+    return interior_checked
+               ? static_cast<double>(interior_within) / static_cast<double>(interior_checked)
+               : 0.0;
+  }
+};
+
+struct RelaxReport {
+  double t_dyn = 0, v_esc = 0;         ///< s, m/s
+  double relax_time = 0;               ///< simulated, s
+  double damping_timescale = 0;        ///< s
+  double rms_speed = 0;                ///< m/s, at the end of settling (before zeroing)
+  std::vector<double> rms_history;     ///< RMS speed / v_esc after each t_dyn of settling
+  ShellQuality before, after;          ///< placed and relaxed
+  double wall_seconds = 0;
+  long steps = 0;
+  double particle_steps = 0;
+  double rms_over_vesc() const { return v_esc > 0 ? rms_speed / v_esc : 0.0; }
+  bool rms_met = false, density_met = false;
+};
+
+/// Mean SPH density per shell of `layout` against the profile. `p` must hold positions,
+/// densities (SPH ones) and material IDs; radii are taken about the centre of mass.
+ShellQuality shell_density_quality(const Particles& p, const Profile& profile,
+                                   const BodyLayout& layout, double criterion,
+                                   double kernel_gamma);
+
+/// Settle `body` (as place_body made it) in place. Throws what run_scene throws (after removing
+/// the temporary folder).
+RelaxReport relax_body(Particles& body, const Profile& profile, const BodyLayout& layout,
+                       const RelaxOptions& options);
+
+/// One paragraph for standard error: the report with the criteria, met or not.
+std::string format_relax_report(const RelaxReport& report, const RelaxOptions& options);
+
+}  // namespace sph::icgen
