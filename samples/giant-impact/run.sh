@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Giant impact, the main job: two differentiated Mars-mass bodies (iron core 30%, granite
+# mantle), each built on stretched-equal-area shells and relaxed by `icgen body --relax`,
+# collided at 45 degrees and 1.2 mutual escape speeds by `icgen impact`, run by sphrun
+# (hydro, artificial viscosity, self-gravity; scene.toml beside this script), then:
+#   $OUT/remnants.tsv   bound remnants of the last snapshot (analyze remnants)
+#   $OUT/run.pvd        the run as a ParaView time series (analyze vtk)
+#   $OUT/impact.png     quick look at the last snapshot, density in the orbit plane
+# Knobs (environment):
+#   PARTICLES (4000)     per body
+#   RELAX_TIME (5)       settling time per body, dynamical times
+#   T_END (5400)         simulated seconds (1.5 h: contact at ~3100 s, then ~2.4 t_dyn of graze
+#                        and merger). Longer runs stop at ~5860 s at 4000 particles per body:
+#                        the energy time-step criterion collapses (a solver bug, reported:
+#                        integrator/time_step.cpp, u_change u/|du/dt| as u -> 0 under Tillotson
+#                        cold pressure); raise T_END once that is fixed.
+#   SPEED (1.2) ANGLE (45)  at contact: mutual escape speeds, degrees
+#   OUT (./giant_impact_out)
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+source "$here/../find_programs.sh"
+PARTICLES=${PARTICLES:-4000}
+RELAX_TIME=${RELAX_TIME:-5}
+T_END=${T_END:-5400}
+SPEED=${SPEED:-1.2}
+ANGLE=${ANGLE:-45}
+OUT=${OUT:-$PWD/giant_impact_out}
+mkdir -p "$OUT"
+start=$SECONDS
+body=(--mass 0.107 --mass-unit earth --layer iron:0.3 --layer granite
+      --particles "$PARTICLES" --relax --relax-time "$RELAX_TIME" --quiet)
+"$ICGEN" body "${body[@]}" --seed 1 -o "$OUT/target.h5"
+"$ICGEN" body "${body[@]}" --seed 2 -o - |
+  "$ICGEN" impact --target "$OUT/target.h5" --impactor - --speed "$SPEED" --speed-unit vesc \
+    --angle "$ANGLE" -o "$OUT/ic.h5"
+echo "giant-impact: bodies and impact set-up in $((SECONDS - start)) s" >&2
+"$SPHRUN" "$here/scene.toml" --ic "$OUT/ic.h5" --out "$OUT/run" --set "run.t_end=$T_END"
+last=$(ls "$OUT"/run/snapshot_*.h5 | sort | tail -n 1)
+"$ANALYZE" remnants "$last" | tee "$OUT/remnants.tsv"
+"$ANALYZE" vtk "$OUT/run" -o "$OUT/run.pvd"
+"$ANALYZE" image "$last" --field Densities --projection xy -o "$OUT/impact.png"
+echo "giant-impact: done in $((SECONDS - start)) s; open $OUT/run.pvd in ParaView," \
+  "quick look $OUT/impact.png, remnants in $OUT/remnants.tsv" >&2

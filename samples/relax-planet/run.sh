@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Build and relax one layered body, and print its quality figures: `icgen body --relax`
+# settles the SEA-placed particles with libsph (hydro, AV, self-gravity, velocity damping with
+# u held) and reports on standard error the RMS speed over the escape speed (criterion < 1%),
+# the fraction of shells whose mean SPH density is within 1% of the profile, the worst shell,
+# wall time and particle-steps; analyze profile then gives the relaxed body's radial profile.
+# Knobs (environment):
+#   PARTICLES (5000)  MASS (0.107, Earth masses: Mars)  LAYERS ("iron:0.3 granite")
+#   RELAX_TIME (8, dynamical times)  OUT (./relax_planet_out)
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+source "$here/../find_programs.sh"
+PARTICLES=${PARTICLES:-5000}
+MASS=${MASS:-0.107}
+LAYERS=${LAYERS:-"iron:0.3 granite"}
+RELAX_TIME=${RELAX_TIME:-8}
+OUT=${OUT:-$PWD/relax_planet_out}
+mkdir -p "$OUT"
+layers=()
+for l in $LAYERS; do layers+=(--layer "$l"); done
+start=$SECONDS
+"$ICGEN" body --mass "$MASS" --mass-unit earth "${layers[@]}" --particles "$PARTICLES" \
+  --relax --relax-time "$RELAX_TIME" --quiet -o "$OUT/body.h5" 2>&1 | tee "$OUT/relax_report.txt" >&2
+"$ANALYZE" profile "$OUT/body.h5" --bins 40 > "$OUT/profile.tsv"
+echo "relax-planet: body in $OUT/body.h5, report in $OUT/relax_report.txt," \
+  "radial profile in $OUT/profile.tsv; $((SECONDS - start)) s" >&2
