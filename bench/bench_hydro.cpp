@@ -174,7 +174,7 @@ Row run(sph::kernels::KernelType type, double eta, std::size_t side, int steps) 
     // The tree is built inside compute_density; time the same build alone to split it off.
     search.build(std::as_const(p).vec(Field::position),
                  std::as_const(p).real(Field::smoothing_length),
-                 sph::kernels::kernel_gamma(type, 3) * 1.25);
+                 sph::kernels::kernel_gamma(type, 3) * 1.1);
     const double t_tree = clk.lap().first;
     if (s > 0) {
       // Per phase the fastest of the timed steps: the machine may be shared, and the fastest

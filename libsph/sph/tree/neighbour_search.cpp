@@ -110,6 +110,14 @@ void NeighbourSearch::candidates(std::size_t g, NeighbourMode mode,
   const bool gather = mode == NeighbourMode::gather;
   const auto px = pos_.x, py = pos_.y, pz = pos_.z;
   const Boundary& b = boundary_;
+  // Group box centre and half width (with a relative widening far below `margin`, so that
+  // rounding in them never shrinks the box).
+  std::array<double, 3> gc{}, gw{};
+  for (int c = 0; c < 3; ++c) {
+    gc[c] = 0.5 * (grp.lo[c] + grp.hi[c]);
+    gw[c] = 0.5 * (grp.hi[c] - grp.lo[c]) * (1 + 1e-15) +
+            1e-15 * std::max(std::abs(grp.lo[c]), std::abs(grp.hi[c]));
+  }
   stack.push_back(0);
   while (!stack.empty()) {
     const Node& nd = nodes[stack.back()];
@@ -135,14 +143,22 @@ void NeighbourSearch::candidates(std::size_t g, NeighbourMode mode,
       continue;
     }
     if (nd.leaf()) {
-      // Point-to-group-box distance is a lower bound of |r_ij| for every i in the group.
+      // Point-to-group-box distance is a lower bound of |r_ij| for every i in the group:
+      // max(0, |x_j - c| - w) per axis with c, w the box centre and half width, the minimum
+      // image of x_j - c on periodic axes (equal to Boundary::point_gap up to rounding, which
+      // `margin` covers). Branch-free: every j is written, the count advances if it passes.
+      std::size_t k = out.size();
+      out.resize(k + nd.count());
+      std::uint32_t* o = out.data();
       for (std::uint32_t j = nd.first; j < nd.last; ++j) {
-        const double gx = b.point_gap(px[j], grp.lo[0], grp.hi[0], 0);
-        const double gy = b.point_gap(py[j], grp.lo[1], grp.hi[1], 1);
-        const double gz = b.point_gap(pz[j], grp.lo[2], grp.hi[2], 2);
+        const double gx = std::max(0.0, std::abs(b.min_image(px[j] - gc[0], 0)) - gw[0]);
+        const double gy = std::max(0.0, std::abs(b.min_image(py[j] - gc[1], 1)) - gw[1]);
+        const double gz = std::max(0.0, std::abs(b.min_image(pz[j] - gc[2], 2)) - gw[2]);
         const double rj = gather ? hg : std::max(hg, factor_ * h_[j] * margin);
-        if (gx * gx + gy * gy + gz * gz < rj * rj) out.push_back(j);
+        o[k] = j;
+        k += gx * gx + gy * gy + gz * gz < rj * rj ? 1u : 0u;
       }
+      out.resize(k);
     } else {
       // Push children in reverse so that they are visited, and candidates emitted, in
       // ascending particle order.

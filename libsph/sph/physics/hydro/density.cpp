@@ -6,13 +6,14 @@
 
 #include "sph/kernels/kernel_dispatch.hpp"
 #include "sph/kernels/kernel_eval.hpp"
+#include "sph/tree/compact.hpp"
 
 namespace sph::physics {
 namespace {
 
 // The tree is searched with H inflated by this factor so that the Newton iteration can grow
 // h by up to 25% without a new walk (a particle whose h grows further is walked again).
-constexpr double search_margin = 1.25;
+constexpr double search_margin = 1.1;
 constexpr int max_newton_iterations = 50;
 
 // gcc vectorises the candidate loops below under `omp simd` (the kernels' polynomial branches
@@ -36,7 +37,7 @@ struct Work {
   std::vector<std::uint32_t> j;
   void reserve_group(std::size_t c) {
     for (auto* v : {&gx, &gy, &gz, &gm, &tr2, &r, &m, &dx, &dy, &dz}) v->resize(c);
-    j.resize(c);
+    j.resize(c + tree::compact_slack);
   }
 };
 
@@ -123,24 +124,30 @@ struct DensitySolver {
     const double vxi = v.x[i], vyi = v.y[i], vzi = v.z[i];
     double sf = 0, sg = 0, div = 0, cx = 0, cy = 0, cz = 0;
     std::int64_t count = 0;
+    const double *wr = w.r.data(), *wm = w.m.data(), *wdx = w.dx.data(), *wdy = w.dy.data(),
+                 *wdz = w.dz.data();
+    const std::uint32_t* wj = w.j.data();
+    const double *vx_ = v.x.data(), *vy_ = v.y.data(), *vz_ = v.z.data();
+    // Masked rather than skipped (r >= H contributes nothing; i itself, r = 0, adds to rho
+    // but not to the velocity derivatives), so that the loop vectorises.
+    SPH_DENSITY_SIMD(omp simd reduction(+ : sf, sg, div, cx, cy, cz, count))
     for (std::size_t k = 0; k < nc; ++k) {
-      const double r = w.r[k];
-      if (r >= H) continue;
-      ++count;
+      const double r = wr[k];
+      const bool in = r < H;
+      count += in ? 1 : 0;
       const double q = r * H_inv;
       const double f = K::f(q), dfq = K::df(q);
-      const double mj = w.m[k];
+      const double mj = in ? wm[k] : 0.0;
       sf += mj * f;
       sg += mj * (Dim * f + q * dfq);
-      if (r > 0) {
-        const std::uint32_t j = w.j[k];
-        const double fr = mj * dfq / r;  // grad_i W = dW/dr r_ij / r, dW/dr = C H^-(d+1) f'
-        const double vx = vxi - v.x[j], vy = vyi - v.y[j], vz = vzi - v.z[j];
-        div += fr * (vx * w.dx[k] + vy * w.dy[k] + vz * w.dz[k]);
-        cx += fr * (vy * w.dz[k] - vz * w.dy[k]);
-        cy += fr * (vz * w.dx[k] - vx * w.dz[k]);
-        cz += fr * (vx * w.dy[k] - vy * w.dx[k]);
-      }
+      const std::uint32_t j = wj[k];
+      // grad_i W = dW/dr r_ij / r, dW/dr = C H^-(d+1) f'
+      const double fr = r > 0 ? mj * dfq / r : 0.0;
+      const double vx = vxi - vx_[j], vy = vyi - vy_[j], vz = vzi - vz_[j];
+      div += fr * (vx * wdx[k] + vy * wdy[k] + vz * wdz[k]);
+      cx += fr * (vy * wdz[k] - vz * wdy[k]);
+      cy += fr * (vz * wdx[k] - vx * wdz[k]);
+      cz += fr * (vx * wdy[k] - vy * wdx[k]);
     }
     const double cD = cW * H_inv;  // dW/dr = cD f'
     div *= cD;
@@ -220,13 +227,8 @@ DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::Hydro
             if (pz) dz = dz > 0.5 * Lz ? dz - Lz : (dz < -0.5 * Lz ? dz + Lz : dz);
             tr2[k] = dx * dx + dy * dy + dz * dz;
           }
-          // Keep those within the search radius, in candidate order (branch-free compaction).
-          std::size_t nc = 0;
-          for (std::size_t k = 0; k < nc_all; ++k) {
-            w.r[nc] = tr2[k];
-            w.j[nc] = static_cast<std::uint32_t>(k);
-            nc += tr2[k] < sr2 ? 1u : 0u;
-          }
+          // Keep those within the search radius, in candidate order.
+          const std::size_t nc = tree::compact_between(tr2, nc_all, -1.0, sr2, w.j.data());
           for (std::size_t k = 0; k < nc; ++k) {
             const std::uint32_t kg = w.j[k];
             double dx = xi - gx[kg], dy = yi - gy[kg], dz = zi - gz[kg];
@@ -236,7 +238,7 @@ DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::Hydro
             w.dx[k] = dx;
             w.dy[k] = dy;
             w.dz[k] = dz;
-            w.r[k] = std::sqrt(w.r[k]);
+            w.r[k] = std::sqrt(tr2[kg]);
             w.m[k] = w.gm[kg];
             w.j[k] = w.cand_idx[kg];
           }

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "sph/kernels/kernel_dispatch.hpp"
 #include "sph/kernels/kernel_eval.hpp"
 #include "sph/physics/hydro/pair_terms.hpp"
+#include "sph/tree/compact.hpp"
 
 // gcc vectorises the pair loops below under `omp simd`; clang 14 cannot (selects between
 // polynomial branches) and warns, so it gets no pragma (as in gravity/).
@@ -71,7 +74,7 @@ ForceStats run(Particles& p, tree::NeighbourSearch& search, const ForceConfig& c
     // each i keeps those within max(H_i, H_j) (in candidate order) and runs the pair terms
     // over that short list in a loop the compiler vectorises.
     std::vector<std::uint32_t> cand, stack, keep;
-    std::vector<double> G[16];
+    std::vector<double> G[17];
     std::vector<double> tr2;
     const auto ng = static_cast<std::int64_t>(search.group_count());
 #pragma omp for schedule(dynamic, 8)
@@ -82,7 +85,7 @@ ForceStats run(Particles& p, tree::NeighbourSearch& search, const ForceConfig& c
       if (tr2.size() < nc) {
         for (auto& arr : G) arr.resize(nc + nc / 4);
         tr2.resize(nc + nc / 4);
-        keep.resize(nc + nc / 4);
+        keep.resize(nc + nc / 4 + tree::compact_slack);
       }
       double *gx = G[0].data(), *gy = G[1].data(), *gz = G[2].data(), *gvx = G[3].data(),
              *gvy = G[4].data(), *gvz = G[5].data(), *gh = G[6].data(), *gm = G[7].data(),
@@ -128,60 +131,70 @@ ForceStats run(Particles& p, tree::NeighbourSearch& search, const ForceConfig& c
           // Interacting pairs keep r^2, the others (and i itself, r = 0) get -1.
           tr2[k] = (r2 < Hmax2 && r2 != 0) ? r2 : -1.0;
         }
-        std::size_t nk = 0;
-        for (std::size_t k = 0; k < nc; ++k) {
-          keep[nk] = static_cast<std::uint32_t>(k);
-          nk += tr2[k] > 0 ? 1u : 0u;
-        }
+        const std::size_t nk = tree::compact_between(tr2.data(), nc, 0.0,
+                                                     std::numeric_limits<double>::infinity(),
+                                                     keep.data());
         local_pairs += nk;
+        // r apart: sqrt may set errno, a side effect that keeps gcc from vectorising a loop.
+        double* rr = G[16].data();
+        for (std::size_t t = 0; t < nk; ++t) rr[t] = std::sqrt(tr2[keep[t]]);
         // Pass 2: the pair terms over the interacting candidates.
         const double hi = h[i], vxi = v.x[i], vyi = v.y[i], vzi = v.z[i];
         const double pti = p_term[i], ci = c[i], rhoi = rho[i], bali = balsara[i];
         const double Hinv_i = H_inv[i], dWn_i = dW_norm[i], Pi = P[i], ui = u[i];
         const std::uint32_t* kp = keep.data();
         double ax = 0, ay = 0, az = 0, dudt = 0, vmax = 0;
-        SPH_FORCE_SIMD(omp simd reduction(+ : ax, ay, az, dudt) reduction(max : vmax))
-        for (std::size_t t = 0; t < nk; ++t) {
-          const std::uint32_t k = kp[t];
-          double dx = xi - gx[k], dy = yi - gy[k], dz = zi - gz[k];
-          if (px) dx = dx > 0.5 * Lx ? dx - Lx : (dx < -0.5 * Lx ? dx + Lx : dx);
-          if (py) dy = dy > 0.5 * Ly ? dy - Ly : (dy < -0.5 * Ly ? dy + Ly : dy);
-          if (pz) dz = dz > 0.5 * Lz ? dz - Lz : (dz < -0.5 * Lz ? dz + Lz : dz);
-          const double r2 = tr2[k];
-          const double r = std::sqrt(r2);
-          const double r_inv = 1.0 / r;
-          // grad_i W(h) = dW/dr(r, h) r_ij / r; f' is zero outside each particle's support.
-          const double dWi = dWn_i * K::df(r * Hinv_i) * r_inv;
-          const double dWj = gdW[k] * K::df(r * gHi[k]) * r_inv;
-          const double vx = vxi - gvx[k], vy = vyi - gvy[k], vz = vzi - gvz[k];
-          const double vr = vx * dx + vy * dy + vz * dz;
-          double f = pti * dWi + gpt[k] * dWj;
-          double e = pti * dWi * vr;
-          const double sig = signal_velocity(ci, gc[k], vr * r_inv);
-          vmax = std::max(vmax, sig);
-          if (viscous || conduct) {
-            const double dW_mean = 0.5 * (dWi + dWj);
-            const double rho_ij = 0.5 * (rhoi + grho[k]);
-            if (viscous) {
-              const double pi_ij = monaghan_viscosity(vr, r2, 0.5 * (hi + gh[k]),
-                                                      0.5 * (ci + gc[k]), rho_ij, alpha, beta,
-                                                      0.5 * (bali + gbal[k]));
-              f += pi_ij * dW_mean;
-              e += 0.5 * pi_ij * dW_mean * vr;
+        // Instantiated with and without conductivity: its sqrt (errno again) keeps that
+        // variant scalar, the common one vectorises.
+        auto pair_loop = [&](auto conduct_tag) {
+          constexpr bool Conduct = decltype(conduct_tag)::value;
+          SPH_FORCE_SIMD(omp simd reduction(+ : ax, ay, az, dudt) reduction(max : vmax))
+          for (std::size_t t = 0; t < nk; ++t) {
+            const std::uint32_t k = kp[t];
+            double dx = xi - gx[k], dy = yi - gy[k], dz = zi - gz[k];
+            if (px) dx = dx > 0.5 * Lx ? dx - Lx : (dx < -0.5 * Lx ? dx + Lx : dx);
+            if (py) dy = dy > 0.5 * Ly ? dy - Ly : (dy < -0.5 * Ly ? dy + Ly : dy);
+            if (pz) dz = dz > 0.5 * Lz ? dz - Lz : (dz < -0.5 * Lz ? dz + Lz : dz);
+            const double r2 = tr2[k];
+            const double r = rr[t];
+            const double r_inv = 1.0 / r;
+            // grad_i W(h) = dW/dr(r, h) r_ij / r; f' is zero outside each particle's support.
+            const double dWi = dWn_i * K::df(r * Hinv_i) * r_inv;
+            const double dWj = gdW[k] * K::df(r * gHi[k]) * r_inv;
+            const double vx = vxi - gvx[k], vy = vyi - gvy[k], vz = vzi - gvz[k];
+            const double vr = vx * dx + vy * dy + vz * dz;
+            double f = pti * dWi + gpt[k] * dWj;
+            double e = pti * dWi * vr;
+            const double sig = signal_velocity(ci, gc[k], vr * r_inv);
+            vmax = std::max(vmax, sig);
+            if (viscous || Conduct) {
+              const double dW_mean = 0.5 * (dWi + dWj);
+              const double rho_ij = 0.5 * (rhoi + grho[k]);
+              if (viscous) {
+                const double pi_ij = monaghan_viscosity(vr, r2, 0.5 * (hi + gh[k]),
+                                                        0.5 * (ci + gc[k]), rho_ij, alpha, beta,
+                                                        0.5 * (bali + gbal[k]));
+                f += pi_ij * dW_mean;
+                e += 0.5 * pi_ij * dW_mean * vr;
+              }
+              if (Conduct) {
+                // Price 2008, eq. 28: du_i/dt += sum_j m_j alpha_u v_sig^u (u_i - u_j)/rho_ij
+                // r_hat . grad_i W_ij, and r_hat . grad W = dW/dr = dW_mean * r here.
+                e += alpha_u * conductivity_signal(Pi, gP[k], rho_ij) * (ui - gu[k]) / rho_ij *
+                     dW_mean * r;
+              }
             }
-            if (conduct) {
-              // Price 2008, eq. 28: du_i/dt += sum_j m_j alpha_u v_sig^u (u_i - u_j)/rho_ij
-              // r_hat . grad_i W_ij, and r_hat . grad W = dW/dr = dW_mean * r here.
-              e += alpha_u * conductivity_signal(Pi, gP[k], rho_ij) * (ui - gu[k]) / rho_ij *
-                   dW_mean * r;
-            }
+            const double mj = gm[k];
+            ax -= mj * f * dx;
+            ay -= mj * f * dy;
+            az -= mj * f * dz;
+            dudt += mj * e;
           }
-          const double mj = gm[k];
-          ax -= mj * f * dx;
-          ay -= mj * f * dy;
-          az -= mj * f * dz;
-          dudt += mj * e;
-        }
+        };
+        if (conduct)
+          pair_loop(std::true_type{});
+        else
+          pair_loop(std::false_type{});
         a.x[i] = ax;
         a.y[i] = ay;
         a.z[i] = az;
