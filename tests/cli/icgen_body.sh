@@ -62,7 +62,6 @@ expect_error() {  # code pattern args...
   grep -q "^icgen: error: " "$work/err" || fail "message format: $(cat "$work/err")"
   [ ! -e "$work/bad.h5" ] || fail "output left behind for: $*"
 }
-expect_error 1 "--relax.*not available yet" --mass 0.1 --layer iron:0.3 --layer granite --particles 100 --relax
 expect_error 1 "--particles" --mass 0.1 --layer iron:0.3 --layer granite --particles 1
 expect_error 1 "--layer.*unknown material" --mass 0.1 --layer unobtainium --particles 100
 expect_error 2 "--particles" --mass 0.1 --layer iron

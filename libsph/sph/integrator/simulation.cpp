@@ -299,8 +299,13 @@ class Simulation {
       const double k = 1.0 / scene_.damping->timescale;
       auto a = p_.vec(Field::acceleration);
       const auto v = std::as_const(p_).vec(Field::velocity);
-      for (int c = 0; c < 3; ++c)
-        for (std::size_t i = 0; i < p_.size(); ++i) a[c][i] -= k * v[c][i];
+      const std::size_t n = p_.size();
+      for (int c = 0; c < 3; ++c) {
+        auto ac = a[c];
+        const auto vc = v[c];
+#pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) ac[i] -= k * vc[i];
+      }
       if (scene_.damping->hold_internal_energy && p_.has(Field::internal_energy_rate)) {
         auto du = p_.real(Field::internal_energy_rate);
         std::fill(du.begin(), du.end(), 0.0);
@@ -323,14 +328,27 @@ class Simulation {
     }
   }
 
-  double time_step() const {
+  TimeStepCriteria criteria() const {
     TimeStepCriteria crit;
-    if (scene_.hydro) {
-      crit.cfl = scene_.hydro->cfl;
-      crit.accel_factor = scene_.hydro->accel_factor;
-      crit.u_change = scene_.hydro->u_change;
-      crit.kernel_gamma = kernels::kernel_gamma(scene_.hydro->kernel, scene_.run.dimension);
+    if (!scene_.hydro) return crit;
+    crit.cfl = scene_.hydro->cfl;
+    crit.accel_factor = scene_.hydro->accel_factor;
+    crit.u_change = scene_.hydro->u_change;
+    crit.kernel_gamma = kernels::kernel_gamma(scene_.hydro->kernel, scene_.run.dimension);
+    // u_floor = 1e-3 of the mass-weighted mean u (serial sum: thread-count independent).
+    const auto m = p_.real(Field::mass);
+    const auto u = p_.real(Field::internal_energy);
+    double mu = 0, mass = 0;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      mu += m[i] * u[i];
+      mass += m[i];
     }
+    crit.u_floor = mass > 0 ? 1e-3 * mu / mass : 0.0;
+    return crit;
+  }
+
+  double time_step() const {
+    const TimeStepCriteria crit = criteria();
     double dt = global_time_step(p_, crit, scene_.hydro.has_value());
     if (scene_.self_gravity) dt = std::min(dt, gravity_dt_);
     dt = std::min(dt, scene_.run.dt_max);
@@ -366,8 +384,8 @@ class Simulation {
       const auto du = std::as_const(p_).real(Field::internal_energy_rate);
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
-        uh[i] = u[i] + half * du[i];
-        u[i] = uh[i] + half * du[i];
+        uh[i] = std::max(0.0, u[i] + half * du[i]);  // u >= 0 (see time_step.hpp)
+        u[i] = std::max(0.0, uh[i] + half * du[i]);
       }
     }
   }
@@ -390,7 +408,7 @@ class Simulation {
       const auto uh = std::as_const(p_).real(Field::internal_energy_half);
       const auto du = std::as_const(p_).real(Field::internal_energy_rate);
 #pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) u[i] = uh[i] + half * du[i];
+      for (std::size_t i = 0; i < n; ++i) u[i] = std::max(0.0, uh[i] + half * du[i]);
     }
   }
 
@@ -474,14 +492,7 @@ class Simulation {
   }
 
   std::size_t limiting_particle() const {
-    TimeStepCriteria crit;
-    if (scene_.hydro) {
-      crit.cfl = scene_.hydro->cfl;
-      crit.accel_factor = scene_.hydro->accel_factor;
-      crit.u_change = scene_.hydro->u_change;
-      crit.kernel_gamma = kernels::kernel_gamma(scene_.hydro->kernel, scene_.run.dimension);
-    }
-    return argmin_time_step(p_, crit, scene_.hydro.has_value());
+    return argmin_time_step(p_, criteria(), scene_.hydro.has_value());
   }
 
   [[noreturn]] void fail(const std::string& message) {

@@ -17,7 +17,7 @@ double particle_time_step(const Particles& p, std::size_t i, const TimeStepCrite
   if (amag > 0) dt = std::min(dt, c.accel_factor * std::sqrt(h / amag));
   const double u = p.real(Field::internal_energy)[i];
   const double du = p.real(Field::internal_energy_rate)[i];
-  if (du < 0 && u > 0) dt = std::min(dt, c.u_change * u / -du);
+  if (du < 0) dt = std::min(dt, c.u_change * (u + c.u_floor) / -du);
   return dt;
 }
 

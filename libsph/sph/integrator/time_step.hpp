@@ -3,7 +3,10 @@
 // that power-of-two time-step bins can follow without changing the criteria.
 //   CFL:          dt_i = 2 cfl H_i / v_sig,i       (SWIFT's form, H = gamma_K h)
 //   acceleration: dt_i = accel_factor sqrt(h_i / |a_i|)  (Monaghan 1992, sec. 10)
-//   energy:       dt_i = u_change u_i / |du_i/dt|  where u falls (keeps u positive)
+//   energy:       dt_i = u_change (u_i + u_floor) / |du_i/dt|  where u falls. u_floor (a small
+//                 fraction of the mean u) keeps the step finite when expanding compressed
+//                 Tillotson material cools towards u = 0 while its cold pressure stays positive;
+//                 the kicks clamp u at 0 there (as SWIFT clamps at its minimal energy).
 #include <cstddef>
 
 #include "sph/core/particles.hpp"
@@ -14,6 +17,7 @@ struct TimeStepCriteria {
   double cfl = 0.2;
   double accel_factor = 0.25;
   double u_change = 0.25;
+  double u_floor = 0;  ///< J/kg
   double kernel_gamma = 1.936492;
 };
 
