@@ -68,33 +68,15 @@ std::vector<std::uint64_t> morton_keys(ConstVec3Span position, const BoundingBox
 
 std::vector<std::size_t> morton_order(ConstVec3Span position) {
   const auto keys = morton_keys(position, bounding_box(position));
-  const std::size_t n = keys.size();
-  std::vector<std::size_t> order(n);
+  std::vector<std::size_t> order(keys.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   // Particles are re-sorted every step and have barely moved: often already in order.
   if (std::is_sorted(keys.begin(), keys.end())) return order;
-  // LSD radix sort of (key, index) pairs, 11 bits per pass (6 passes cover 63 bits); each
-  // pass is stable, so the result equals a stable comparison sort. Passes whose digit is the
-  // same for every key are skipped.
-  constexpr int bits = 11;
-  constexpr std::size_t buckets = std::size_t{1} << bits;
-  std::vector<std::uint64_t> k0(keys), k1(n);
-  std::vector<std::size_t> o1(n);
-  std::vector<std::size_t> count(buckets);
-  for (int shift = 0; shift < 3 * morton_bits; shift += bits) {
-    std::fill(count.begin(), count.end(), std::size_t{0});
-    for (std::size_t i = 0; i < n; ++i) ++count[(k0[i] >> shift) & (buckets - 1)];
-    if (count[(k0[0] >> shift) & (buckets - 1)] == n) continue;
-    std::size_t sum = 0;
-    for (auto& c : count) sum += std::exchange(c, sum);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t d = count[(k0[i] >> shift) & (buckets - 1)]++;
-      k1[d] = k0[i];
-      o1[d] = order[i];
-    }
-    k0.swap(k1);
-    order.swap(o1);
-  }
+  // Nearly sorted input (the usual case) is where stable_sort is at its best: an LSD radix
+  // sort (11-bit digits) and an introsort over (key, index) pairs took 0.3-0.5 s per 1e6
+  // nearly sorted keys on the loaded 2-core machine, stable_sort 0.04-0.09 s.
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
   return order;
 }
 
