@@ -242,9 +242,24 @@ class Simulation {
 
   // ---- the step recipe ---------------------------------------------------------------
   void derivatives() {
+    // The relative opening criterion needs last step's total acceleration: it is still in the
+    // acceleration field here; keep a copy that follows the Morton sort.
+    const bool relative = scene_.self_gravity && gravity_.relative_alpha > 0 && step_ > 0;
+    if (relative) {
+      const auto a = std::as_const(p_).vec(Field::acceleration);
+      prev_x_.assign(a.x.begin(), a.x.end());
+      prev_y_.assign(a.y.begin(), a.y.end());
+      prev_z_.assign(a.z.begin(), a.z.end());
+    }
     if (scene_.hydro || (scene_.self_gravity && gravity_.mode == gravity::GravityMode::tree)) {
       auto t = timer_.time(Phase::sort);
-      sort_by_morton(p_);
+      const auto order = sort_by_morton(p_);
+      if (relative)
+        for (auto* v : {&prev_x_, &prev_y_, &prev_z_}) {
+          std::vector<double> sorted(order.size());
+          for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = (*v)[order[i]];
+          v->swap(sorted);
+        }
     }
     if (scene_.hydro) {
       {
@@ -280,7 +295,7 @@ class Simulation {
       const auto result = gravity::compute_gravity(
           cp.vec(Field::position), cp.real(Field::mass), h, gravity_,
           Vec3Span{grav_x_, grav_y_, grav_z_}, p_.real(Field::potential),
-          gravity_.relative_alpha > 0 && step_ > 0 ? cp.vec(Field::acceleration) : ConstVec3Span{});
+          relative ? ConstVec3Span{prev_x_, prev_y_, prev_z_} : ConstVec3Span{});
       (void)result;
       auto a = p_.vec(Field::acceleration);
 #pragma omp parallel for schedule(static)
@@ -654,6 +669,7 @@ class Simulation {
   gravity::GravityConfig gravity_;
   double gravity_dt_ = std::numeric_limits<double>::infinity();
   std::vector<double> grav_x_, grav_y_, grav_z_;  // scratch: this step's gravity only
+  std::vector<double> prev_x_, prev_y_, prev_z_;  // last step's total acceleration (relative criterion)
 };
 
 }  // namespace
