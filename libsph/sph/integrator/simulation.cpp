@@ -264,7 +264,14 @@ class Simulation {
     if (scene_.hydro) {
       {
         auto t = timer_.time(Phase::density);
-        density_stats_ = physics::compute_density(p_, search_, *scene_.hydro, scene_.run.dimension);
+        try {
+          density_stats_ =
+              physics::compute_density(p_, search_, *scene_.hydro, scene_.run.dimension);
+        } catch (const NumericalError& e) {
+          std::ostringstream m;
+          m << e.what() << " at step " << step_ << ", t = " << time_ << " s";
+          fail(m.str());
+        }
       }
       {
         auto t = timer_.time(Phase::eos);

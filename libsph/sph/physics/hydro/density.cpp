@@ -1,5 +1,7 @@
 #include "sph/physics/hydro/density.hpp"
 
+#include "sph/core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -260,7 +262,18 @@ DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::Hydro
         }
     }
     groups.swap(again);
-    if (stats.passes > 30) break;  // h doubled 30 times: the caller's h_max check reports it
+    if (stats.passes > 30 && !groups.empty()) {
+      // h kept outgrowing its search radius for 30 walks (each allows a factor up to 2): the
+      // particle has lost its neighbours. Stop loudly rather than leave its density stale.
+      const tree::Node& node = search.group(groups.front());
+      std::uint32_t i = node.first;
+      while (i < node.last && !pending[i]) ++i;
+      throw NumericalError("smoothing length of particle ID " +
+                           std::to_string(p.integer(Field::particle_id)[i]) +
+                           " did not converge in 30 neighbour searches (h = " +
+                           std::to_string(solver.h[i]) +
+                           " m; set [hydro] h_max to bound isolated particles)");
+    }
   }
   return stats;
 }
