@@ -1,16 +1,9 @@
 #!/usr/bin/env bash
-# The main sample (README's first command): the smallest whole pipeline over the three
-# programs, chained through a pipe. icgen builds a 3D Sod shock tube, sphrun runs it with
-# hydro and artificial viscosity, analyze reports conservation and exports a ParaView
-# time series. Knob: PARTICLES (default 20000); OUT (default out/main).
+# The main sample (README's first command): the giant impact of samples/giant-impact/ —
+# two relaxed, differentiated Mars-mass bodies collided at 45 degrees and 1.2 v_esc, then a
+# remnants table, a ParaView time series and a quick-look PNG. Knobs as there (PARTICLES per
+# body, default 5000; OUT, default out/giant-impact).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-source "$here/find_programs.sh"
-PARTICLES=${PARTICLES:-20000}
-OUT=${OUT:-out/main}
-mkdir -p "$OUT"
-"$ICGEN" sod --dimension 3 --particles "$PARTICLES" --gamma 1.6666666666666667 -o - |
-  "$SPHRUN" "$here/main/scene.toml" --ic - --out "$OUT"
-"$ANALYZE" conservation "$OUT"
-"$ANALYZE" vtk "$OUT" -o "$OUT/run.pvd"
-echo "main sample: open $OUT/run.pvd in ParaView (see README: Viewing a run)" >&2
+export OUT=${OUT:-$PWD/out/giant-impact}
+exec "$here/giant-impact/run.sh"

@@ -7,21 +7,18 @@
 #   $OUT/run.pvd        the run as a ParaView time series (analyze vtk)
 #   $OUT/impact.png     quick look at the last snapshot, density in the orbit plane
 # Knobs (environment):
-#   PARTICLES (4000)     per body
+#   PARTICLES (5000)     per body
 #   RELAX_TIME (5)       settling time per body, dynamical times
-#   T_END (5400)         simulated seconds (1.5 h: contact at ~3100 s, then ~2.4 t_dyn of graze
-#                        and merger). Longer runs stop at ~5860 s at 4000 particles per body:
-#                        the energy time-step criterion collapses (a solver bug, reported:
-#                        integrator/time_step.cpp, u_change u/|du/dt| as u -> 0 under Tillotson
-#                        cold pressure); raise T_END once that is fixed.
+#   T_END (14400)        simulated seconds (4 h: contact at ~3100 s, then the graze, the
+#                        separation or re-impact)
 #   SPEED (1.2) ANGLE (45)  at contact: mutual escape speeds, degrees
 #   OUT (./giant_impact_out)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 source "$here/../find_programs.sh"
-PARTICLES=${PARTICLES:-4000}
+PARTICLES=${PARTICLES:-5000}
 RELAX_TIME=${RELAX_TIME:-5}
-T_END=${T_END:-5400}
+T_END=${T_END:-14400}
 SPEED=${SPEED:-1.2}
 ANGLE=${ANGLE:-45}
 OUT=${OUT:-$PWD/giant_impact_out}
