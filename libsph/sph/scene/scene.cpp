@@ -122,7 +122,7 @@ toml::value parse_value_text(const std::string& text) {
   }
 }
 
-void apply_override(toml::value& doc, const std::string& spec, const std::string& name) {
+void apply_override(toml::value& doc, const std::string& spec) {
   const auto eq = spec.find('=');
   const auto dot = spec.find('.');
   if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 ||
@@ -197,7 +197,7 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
     }
     throw InputError(name, "not valid TOML: " + joined);
   }
-  for (const auto& o : overrides) apply_override(doc, o, name);
+  for (const auto& o : overrides) apply_override(doc, o);
 
   Scene s;
   s.path = name;
