@@ -24,9 +24,9 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(toml11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(CGAL REQUIRED)
-# Only the VTK components that analyze uses: XML writers/readers and off-screen rendering.
-find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage
-             RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle)
+# Only the VTK components that analyze uses: XML writers/readers (ParaView files) and the
+# imaging pipeline's PNG writer (quick-look pictures; Debian's VTK 9.1 renders only via X11).
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage)
 if(SPH_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()

@@ -8,7 +8,6 @@ packages=(
   libtoml11-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-h5py python3-numpy python3-matplotlib
-  xvfb
 )
 missing=()
 for p in "${packages[@]}"; do
