@@ -10,61 +10,11 @@
 // Measured numbers are printed (see the commit message and the note in relax.hpp's report).
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <cstdio>
-
-#include "sph/icgen/body.hpp"
-#include "sph/icgen/profile_options.hpp"
-#include "sph/icgen/relax.hpp"
-#include "sph/icgen/relax_static.hpp"
+#include "support/static_planet_check.hpp"
 
 namespace {
 
-using namespace sph;
-using namespace sph::icgen;
-
-void run_static_planet(std::size_t particles, double relax_time, double duration) {
-  ProfileOptions po;
-  po.mass = 0.107;
-  po.layers = {"iron:0.3", "granite"};
-  const Profile p = solve_profile(po.spec());
-  const BodyLayout layout = plan_body_shells(p, particles);
-  BodyOptions bo;
-  bo.particles = particles;
-  Particles body = place_body(p, layout, bo);
-  RelaxOptions ro;
-  ro.progress = false;
-  ro.relax_time = relax_time;
-  const RelaxReport rr = relax_body(body, p, layout, ro);
-  std::printf("%s", format_relax_report(rr, ro).c_str());
-  std::printf("relaxed shell errors (r km, layer, %%):");
-  for (std::size_t k = 0; k < rr.after.radius.size(); ++k)
-    std::printf(" %.0f:%d:%+.2f", rr.after.radius[k] / 1e3, rr.after.layer[k],
-                100 * rr.after.error[k]);
-  std::printf("\n");
-
-  StaticOptions so;
-  so.duration = duration;
-  const StaticReport sr = evolve_static(body, p, so);
-  const double s_core = std::cbrt(layout.layer_particle_mass[0] / p.at(p.layer_radii[0], 0).rho);
-  std::printf("static: %.3g t_dyn (t_dyn %.4g s), %ld steps, %.1f s wall; r_cmb %.1f km, core "
-              "spacing %.1f km\n",
-              duration, sr.t_dyn, sr.steps, sr.wall_seconds, sr.boundary_radius / 1e3,
-              s_core / 1e3);
-  for (const StaticSample& s : sr.samples)
-    std::printf("  t = %5.2f t_dyn: rms/v_esc %.3e  r90/r90_0 - 1 %+.3e  iron beyond r_cmb "
-                "%+.1f km  granite inside r_cmb %+.1f km\n",
-                s.time, s.rms_over_vesc, s.r90_ratio - 1, s.inner_beyond / 1e3,
-                s.outer_inside / 1e3);
-  std::printf("max rms/v_esc %.3e, max |r90 ratio - 1| %.3e, iron beyond %.2f s, granite inside "
-              "%.2f s\n",
-              sr.max_rms_over_vesc, sr.max_r90_deviation, sr.max_inner_beyond / s_core,
-              sr.max_outer_inside / s_core);
-  EXPECT_LT(sr.max_rms_over_vesc, 0.01);
-  EXPECT_LT(sr.max_r90_deviation, 0.01);
-  EXPECT_LT(sr.max_inner_beyond, s_core);
-  EXPECT_LT(sr.max_outer_inside, s_core);
-}
+using sph::test::run_static_planet;
 
 TEST(StaticPlanet, RelaxedMarsStaysStillForTwoDynamicalTimes) { run_static_planet(2000, 6.0, 2.0); }
 
