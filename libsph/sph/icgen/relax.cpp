@@ -164,6 +164,29 @@ ShellQuality shell_density_quality(const Particles& p, const Profile& profile,
   return q;
 }
 
+BodyRun run_body_scene(const std::string& scene_text, const std::string& scene_name,
+                       const std::filesystem::path& dir, const Particles& body,
+                       const Profile& profile, bool progress, const std::string& program) {
+  const scene::Scene sc = scene::parse_scene(scene_text, scene_name, dir.string());
+  io::Snapshot initial;
+  initial.particles = body;
+  const double box = 4.0 * profile.radius;
+  initial.header.box_size = {box, box, box};
+  initial.header.dimension = 3;
+  integrator::RunOptions ro;
+  ro.progress = progress;
+  ro.program = program;
+  BodyRun run;
+  run.steps = integrator::run_scene(sc, std::move(initial), ro).steps;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("snapshot_", 0) == 0 && e.path().extension() == ".h5")
+      run.snapshots.push_back(e.path());
+  }
+  std::sort(run.snapshots.begin(), run.snapshots.end());
+  return run;
+}
+
 RelaxReport relax_body(Particles& body, const Profile& profile, const BodyLayout& layout,
                        const RelaxOptions& o) {
   if (!(o.relax_time > 0))
@@ -197,26 +220,11 @@ RelaxReport relax_body(Particles& body, const Profile& profile, const BodyLayout
     << "\nsoftening = \"kernel\"\ngravitational_constant = " << num(G) << "\n"
     << "[damping]\ntimescale = " << num(rep.damping_timescale)
     << "\nhold_internal_energy = true\n";
-  const scene::Scene sc = scene::parse_scene(t.str(), "icgen body --relax (built-in scene)",
-                                             dir.path.string());
-  io::Snapshot initial;
-  initial.particles = body;
-  const double box = 4.0 * profile.radius;
-  initial.header.box_size = {box, box, box};
-  initial.header.dimension = 3;
-  integrator::RunOptions ro;
-  ro.progress = o.progress;
-  ro.program = "icgen relax";
-  const integrator::RunSummary sum = integrator::run_scene(sc, std::move(initial), ro);
-  rep.steps = sum.steps;
-  rep.particle_steps = static_cast<double>(sum.steps) * static_cast<double>(body.size());
-
-  std::vector<fs::path> snaps;
-  for (const auto& e : fs::directory_iterator(dir.path)) {
-    const std::string n = e.path().filename().string();
-    if (n.rfind("snapshot_", 0) == 0 && e.path().extension() == ".h5") snaps.push_back(e.path());
-  }
-  std::sort(snaps.begin(), snaps.end());
+  const BodyRun run = run_body_scene(t.str(), "icgen body --relax (built-in scene)", dir.path,
+                                     body, profile, o.progress, "icgen relax");
+  rep.steps = run.steps;
+  rep.particle_steps = static_cast<double>(run.steps) * static_cast<double>(body.size());
+  const std::vector<fs::path>& snaps = run.snapshots;
   if (snaps.empty())
     throw NumericalError("icgen body --relax: the settling run wrote no snapshot in " +
                          dir.path.string());

@@ -24,6 +24,7 @@
 //    particles whose radius lies in the shell against the mean profile density at those radii
 //    (on the particle's own layer's side of a boundary): within 1%.
 #include <cstddef>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -95,5 +96,16 @@ RelaxReport relax_body(Particles& body, const Profile& profile, const BodyLayout
 
 /// One paragraph for standard error: the report with the criteria, met or not.
 std::string format_relax_report(const RelaxReport& report, const RelaxOptions& options);
+
+/// Run a scene given as TOML text on `body` (box 4 R of `profile`), writing into `dir`;
+/// returns the number of steps and the run's snapshot paths in order. Shared by relax_body and
+/// evolve_static (relax_static.hpp).
+struct BodyRun {
+  long steps = 0;
+  std::vector<std::filesystem::path> snapshots;
+};
+BodyRun run_body_scene(const std::string& scene_text, const std::string& scene_name,
+                       const std::filesystem::path& dir, const Particles& body,
+                       const Profile& profile, bool progress, const std::string& program);
 
 }  // namespace sph::icgen

@@ -1,6 +1,8 @@
 // The static-planet check (relax_static.hpp).
 #include "sph/icgen/relax_static.hpp"
 
+#include "sph/icgen/relax.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -137,24 +139,10 @@ StaticReport evolve_static(const Particles& body, const Profile& profile,
     << "\nbalsara = true\n"
     << "[self_gravity]\nmode = \"tree\"\nopening_angle = " << num(o.opening_angle)
     << "\nsoftening = \"kernel\"\ngravitational_constant = " << num(G) << "\n";
-  const scene::Scene sc = scene::parse_scene(t.str(), "static planet (built-in scene)", dir.string());
-  io::Snapshot initial;
-  initial.particles = body;
-  const double box = 4.0 * profile.radius;
-  initial.header.box_size = {box, box, box};
-  initial.header.dimension = 3;
-  integrator::RunOptions ro;
-  ro.progress = o.progress;
-  ro.program = "static planet";
-  const integrator::RunSummary sum = integrator::run_scene(sc, std::move(initial), ro);
-  rep.steps = sum.steps;
-
-  std::vector<fs::path> snaps;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string n = e.path().filename().string();
-    if (n.rfind("snapshot_", 0) == 0 && e.path().extension() == ".h5") snaps.push_back(e.path());
-  }
-  std::sort(snaps.begin(), snaps.end());
+  const BodyRun run = run_body_scene(t.str(), "static planet (built-in scene)", dir, body,
+                                     profile, o.progress, "static planet");
+  rep.steps = run.steps;
+  const std::vector<fs::path>& snaps = run.snapshots;
   for (const auto& path : snaps) {
     const io::Snapshot s = io::read_snapshot(path.string());
     StaticSample x = static_sample(s.particles, profile, rep.r90_initial);
