@@ -8,7 +8,8 @@
 // = softened pairs (within the supports), near = pairs from leaves near the group (soft
 // included), far = pairs from leaves opened by theta only (Newtonian), mp = multipoles.
 // Usage: bench_gravity_snapshot SNAPSHOT [REPEAT=3] [THETA ...]   (default theta 0.5 0.7)
-// Environment: LEAF_SIZE, GROUP_SIZE override GravityConfig's leaf_size and group_size.
+// Environment: LEAF_SIZE, GROUP_SIZE, SPLIT_RATIO override GravityConfig's leaf_size,
+// group_size and group_split_ratio (SPLIT_RATIO also the density loop's search).
 #include <omp.h>
 
 #include <algorithm>
@@ -52,16 +53,19 @@ int main(int argc, char** argv) {
                   Field::velocity_divergence, Field::velocity_curl, Field::neighbour_count})
     p.require(f);
   sort_by_morton(p);
-  tree::NeighbourSearch search;
+  const char* split_env = std::getenv("SPLIT_RATIO");
+  tree::NeighbourSearch search(tree::Boundary::open(), 16, 32,
+                               split_env ? std::atof(split_env) : tree::default_split_ratio);
   scene::HydroConfig hydro;  // Wendland C2, eta 1.487
   const double c0 = cpu();
-  physics::compute_density(p, search, hydro, 3);
+  const physics::DensityStats ds = physics::compute_density(p, search, hydro, 3);
   const double density_cpu = cpu() - c0;
   const std::size_t n = p.size();
   const double nn = static_cast<double>(n);
   std::printf("bench_gravity_snapshot: %s, %zu particles, %d threads; density loop %.3f CPU s "
-              "(%.3g particles per CPU s)\n",
-              argv[1], n, omp_get_max_threads(), density_cpu, nn / density_cpu);
+              "(%.3g particles per CPU s; %zu passes, <= %zu iterations, %zu clamped)\n",
+              argv[1], n, omp_get_max_threads(), density_cpu, nn / density_cpu, ds.passes,
+              ds.max_iterations, ds.clamped);
   std::printf("%-5s %-22s | %8s %8s %8s %8s | %7s %7s %7s %7s | %9s\n", "theta", "softening",
               "tree", "zeta", "walk", "total", "soft", "near", "far", "mp", "p/cpu-s");
   const Particles& cp = p;
@@ -83,6 +87,7 @@ int main(int argc, char** argv) {
         cfg.leaf_size = static_cast<std::uint32_t>(std::atoi(e));
       if (const char* e = std::getenv("GROUP_SIZE"))
         cfg.group_size = static_cast<std::uint32_t>(std::atoi(e));
+      if (const char* e = std::getenv("SPLIT_RATIO")) cfg.group_split_ratio = std::atof(e);
       GradHTerms gh;
       if (f.grad_h) {
         gh.omega = cp.real(Field::grad_h);

@@ -552,7 +552,8 @@ GravityResult tree_gravity(const Inputs& in, std::span<double> zo_out, const Gra
   tree::Octree t;
   t.build(x, in.reach, 1.0, cfg.leaf_size);
   const Moments mo = node_moments(t, x, mass);
-  const std::vector<tree::Node> groups = tree::group_nodes(t, cfg.group_size);
+  const std::vector<tree::Node> groups = tree::split_mixed_groups(
+      tree::group_nodes(t, cfg.group_size), x, in.reach, 1.0, cfg.group_split_ratio);
   res.seconds_tree = now() - t0;
 
   if constexpr (with_grad_h<C>) {

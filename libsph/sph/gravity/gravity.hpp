@@ -57,6 +57,7 @@
 #include "sph/core/constants.hpp"
 #include "sph/core/particles.hpp"
 #include "sph/kernels/kernel_type.hpp"
+#include "sph/tree/octree.hpp"
 
 namespace sph::gravity {
 
@@ -90,6 +91,10 @@ struct GravityConfig {
   double G = constants::G;
   std::uint32_t leaf_size = 16;   ///< octree leaves
   std::uint32_t group_size = 32;  ///< sink groups (merged subtrees, octree.hpp)
+  /// Sink groups whose largest softening support exceeds this times their smallest are split
+  /// (tree::split_mixed_groups), so that one wide debris particle does not widen the near
+  /// field of its whole group; 0: never.
+  double group_split_ratio = tree::default_split_ratio;
 };
 
 /// The density loop's h-rho coupling, for the grad-h softening terms (see above). Empty

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "sph/core/error.hpp"
 
@@ -49,7 +50,7 @@ void NeighbourSearch::update_support(std::span<const double> h, double support_f
   h_ = h;
   factor_ = support_factor;
   tree_.update_radius(h, support_factor);
-  make_groups();
+  refresh_group_radius(groups_, h, support_factor);
   check_periodic();
 }
 
@@ -60,6 +61,7 @@ void NeighbourSearch::make_groups() {
   } else {
     groups_ = group_nodes(tree_, group_size_);
   }
+  groups_ = split_mixed_groups(std::move(groups_), pos_, h_, factor_, split_ratio_);
 }
 
 void NeighbourSearch::check_periodic() const {

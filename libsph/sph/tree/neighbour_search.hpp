@@ -32,10 +32,15 @@ enum class NeighbourMode { gather, symmetric };
 class NeighbourSearch {
  public:
   /// `leaf_size`: most particles in a tree leaf. `group_size`: particles per walk group, as
-  /// consecutive Morton chunks; 0 makes every leaf a group.
+  /// consecutive Morton chunks; 0 makes every leaf a group. `split_ratio`: a group whose
+  /// largest H exceeds this times its smallest is split (tree::split_mixed_groups); 0: never.
   explicit NeighbourSearch(Boundary boundary = Boundary::open(), std::uint32_t leaf_size = 16,
-                           std::uint32_t group_size = 32)
-      : boundary_(boundary), leaf_size_(leaf_size), group_size_(group_size) {}
+                           std::uint32_t group_size = 32,
+                           double split_ratio = default_split_ratio)
+      : boundary_(boundary),
+        leaf_size_(leaf_size),
+        group_size_(group_size),
+        split_ratio_(split_ratio) {}
 
   /// Build the tree over `position` (sorted with sph::sort_by_morton for efficiency) with
   /// support radii H_i = support_factor * h[i]. The spans are kept, not copied: they must stay
@@ -45,7 +50,8 @@ class NeighbourSearch {
   /// Positions moved (and maybe h changed) but particles were not re-sorted: keep the
   /// topology, refit boxes. Exact; cheaper than build().
   void refit(ConstVec3Span position, std::span<const double> h, double support_factor = 1.0);
-  /// Only h changed (e.g. during the smoothing-length iteration).
+  /// Only h changed (e.g. during the smoothing-length iteration). The groups stay as they
+  /// are (their h_max refreshed), so group indices stay valid across the iteration.
   void update_support(std::span<const double> h, double support_factor = 1.0);
 
   /// Call f(group_first, group_last, candidates) for every group [group_first, group_last),
@@ -77,6 +83,7 @@ class NeighbourSearch {
 
   std::uint32_t leaf_size_;
   std::uint32_t group_size_;
+  double split_ratio_;
   std::vector<Node> groups_;
   Octree tree_;
   ConstVec3Span pos_{};

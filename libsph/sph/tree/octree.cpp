@@ -207,4 +207,58 @@ std::vector<Node> group_nodes(const Octree& tree, std::uint32_t group_size) {
   return groups;
 }
 
+std::vector<Node> split_mixed_groups(std::vector<Node> groups, ConstVec3Span position,
+                                     std::span<const double> radius, double factor,
+                                     double ratio) {
+  if (radius.empty() || !(ratio > 1)) return groups;
+  std::vector<Node> out;
+  out.reserve(groups.size());
+  // Range [a, b): emit it as one piece if its radii are within the ratio, else its halves.
+  auto split = [&](auto&& self, std::uint32_t a, std::uint32_t b) -> void {
+    Node piece{};
+    piece.first = a;
+    piece.last = b;
+    piece.lo = {position.x[a], position.y[a], position.z[a]};
+    piece.hi = piece.lo;
+    double h_min = factor * radius[a];
+    piece.h_max = h_min;
+    for (std::uint32_t i = a + 1; i < b; ++i) {
+      const std::array<double, 3> xi{position.x[i], position.y[i], position.z[i]};
+      for (int c = 0; c < 3; ++c) {
+        piece.lo[c] = std::min(piece.lo[c], xi[c]);
+        piece.hi[c] = std::max(piece.hi[c], xi[c]);
+      }
+      const double H = factor * radius[i];
+      h_min = std::min(h_min, H);
+      piece.h_max = std::max(piece.h_max, H);
+    }
+    if (b - a == 1 || piece.h_max <= ratio * h_min) {
+      out.push_back(piece);
+      return;
+    }
+    const std::uint32_t mid = a + (b - a) / 2;
+    self(self, a, mid);
+    self(self, mid, b);
+  };
+  for (const Node& g : groups) {
+    double h_min = g.h_max;
+    for (std::uint32_t i = g.first; i < g.last; ++i) h_min = std::min(h_min, factor * radius[i]);
+    if (g.h_max <= ratio * h_min) {
+      out.push_back(g);  // the common case: the subtree's own box
+    } else {
+      split(split, g.first, g.last);
+    }
+  }
+  return out;
+}
+
+void refresh_group_radius(std::vector<Node>& groups, std::span<const double> radius,
+                          double factor) {
+  for (Node& g : groups) {
+    double h = 0;
+    for (std::uint32_t i = g.first; i < g.last; ++i) h = std::max(h, factor * radius[i]);
+    g.h_max = h;
+  }
+}
+
 }  // namespace sph::tree

@@ -71,4 +71,24 @@ class Octree {
 /// particles. Each carries its tight box and h_max (child/nchild are 0).
 std::vector<Node> group_nodes(const Octree& tree, std::uint32_t group_size);
 
+/// Default `ratio` of split_mixed_groups. Measured on a 1e6-particle giant impact after
+/// contact (bench_neighbours_snapshot): the walks' distance tests 7.96e8 unsplit, 5.88e8 at 2,
+/// 5.37e8 at 1.5, 4.81e8 at 1.25 with a third more groups and no faster walk. 1.5 leaves
+/// relaxed iron/rock planets (h ratio ~1.47 across the core-mantle boundary) unsplit.
+inline constexpr double default_split_ratio = 1.5;
+
+/// Split every group whose largest support radius H = factor * radius[i] exceeds `ratio`
+/// times its smallest into consecutive halves, recursively, until each piece is within the
+/// ratio or holds one particle; pieces get their tight box and h_max, and stay in particle
+/// order. A walk gives every member of a group the candidates of its widest member, so one
+/// sparse particle (large h) in a group of compact ones multiplies the group's distance tests;
+/// split, it walks alone. `ratio` <= 1 or an empty `radius` leaves the groups as they are.
+std::vector<Node> split_mixed_groups(std::vector<Node> groups, ConstVec3Span position,
+                                     std::span<const double> radius, double factor,
+                                     double ratio);
+
+/// Refresh each group's h_max from `radius` (box and range kept).
+void refresh_group_radius(std::vector<Node>& groups, std::span<const double> radius,
+                          double factor);
+
 }  // namespace sph::tree
