@@ -4,11 +4,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <utility>
 #include <optional>
 #include <sstream>
 
@@ -120,9 +122,12 @@ class Simulation {
       if (scene_.run.max_steps > 0 && step_ >= scene_.run.max_steps) break;
       timer_.new_step();
       const auto step_start = clock_type::now();
-      double dt = time_step();
+      auto [dt, limit] = time_step();
       // Land exactly on snapshot times and the end time.
-      dt = std::min({dt, t_end - time_, next_snapshot_time_ - time_});
+      if (std::min(t_end - time_, next_snapshot_time_ - time_) < dt) {
+        dt = std::min(t_end - time_, next_snapshot_time_ - time_);
+        limit = StepLimit::output;
+      }
       if (!(dt >= dt_floor) && time_ + dt < t_end * (1 - 1e-14) &&
           time_ + dt < next_snapshot_time_ * (1 - 1e-14))
         fail(collapse_message(dt, dt_floor));
@@ -132,6 +137,7 @@ class Simulation {
       time_ += dt;
       ++step_;
       ++steps_this_run;
+      ++steps_limited_by_[static_cast<std::size_t>(limit)];
       check_state("step");
       const double step_wall = std::chrono::duration<double>(clock_type::now() - step_start).count();
       updates += static_cast<double>(p_.size());
@@ -172,6 +178,7 @@ class Simulation {
     s.momentum_drift = max_momentum_drift_;
     s.angular_momentum_drift = max_angular_drift_;
     s.snapshots_written = snapshots_written_;
+    s.steps_limited_by = steps_limited_by_;
     if (options_.progress) print_summary(s);
     return s;
   }
@@ -393,14 +400,23 @@ class Simulation {
     return crit;
   }
 
-  double time_step() const {
-    const TimeStepCriteria crit = criteria();
-    double dt = global_time_step(p_, crit, scene_.hydro.has_value());
-    if (scene_.self_gravity) dt = std::min(dt, gravity_dt_);
-    dt = std::min(dt, scene_.run.dt_max);
-    if (!std::isfinite(dt)) dt = scene_.run.snapshot_every > 0 ? scene_.run.snapshot_every
-                                                                 : scene_.run.t_end - time_;
-    return dt;
+  /// The step and what set it (the smallest criterion; ties go to the first in StepLimit).
+  std::pair<double, StepLimit> time_step() const {
+    const CriterionSteps c = global_criteria(p_, criteria(), scene_.hydro.has_value());
+    double dt = c.cfl;
+    StepLimit limit = StepLimit::cfl;
+    auto take = [&](double d, StepLimit why) {
+      if (d < dt) dt = d, limit = why;
+    };
+    take(c.acceleration, StepLimit::acceleration);
+    take(c.energy, StepLimit::energy);
+    if (scene_.self_gravity) take(gravity_dt_, StepLimit::gravity);
+    take(scene_.run.dt_max, StepLimit::dt_max);
+    if (!std::isfinite(dt)) {
+      dt = scene_.run.snapshot_every > 0 ? scene_.run.snapshot_every : scene_.run.t_end - time_;
+      limit = StepLimit::output;
+    }
+    return {dt, limit};
   }
 
   void kick_drift(double dt) {
@@ -676,6 +692,13 @@ class Simulation {
         phases += " " + std::string(phase_names[k]) + " " + fmt("%.2f", timer_.total()[k]) + "s (" +
                   fmt("%.0f", 100 * timer_.total()[k] / std::max(total, 1e-300)) + "%)";
     std::fprintf(stderr, "%s: wall time by phase:%s\n", options_.program.c_str(), phases.c_str());
+    std::string limits;
+    for (std::size_t k = 0; k < step_limit_count; ++k)
+      if (s.steps_limited_by[k] > 0)
+        limits += " " + std::string(step_limit_names[k]) + " " +
+                  std::to_string(s.steps_limited_by[k]);
+    if (!limits.empty())
+      std::fprintf(stderr, "%s: steps set by:%s\n", options_.program.c_str(), limits.c_str());
   }
 
   const scene::Scene& scene_;
@@ -697,6 +720,7 @@ class Simulation {
   physics::DensityStats density_stats_;
   gravity::GravityConfig gravity_;
   double gravity_dt_ = std::numeric_limits<double>::infinity();
+  std::array<long, step_limit_count> steps_limited_by_{};  // this process's steps
   std::vector<double> grav_x_, grav_y_, grav_z_;  // scratch: this step's gravity only
   std::vector<double> prev_x_, prev_y_, prev_z_;  // last step's total acceleration (relative criterion)
 };

@@ -10,9 +10,11 @@
 // Kick-drift-kick leapfrog (Springel 2005, GADGET-2, sec. 3; Price 2012, sec. 6) with one
 // global step from the CFL, acceleration, energy-change and gravity criteria. The step is
 // global now; the criteria are per particle so that power-of-two time-step bins can follow.
+#include <array>
 #include <functional>
 #include <string>
 
+#include "sph/integrator/time_step.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/scene/scene.hpp"
 
@@ -33,6 +35,8 @@ struct RunSummary {
   double momentum_drift = 0;      ///< |p - p(0)| / sum m|v| (max over the run)
   double angular_momentum_drift = 0;
   int snapshots_written = 0;
+  /// This process's steps by what set them (index: integrator::StepLimit).
+  std::array<long, step_limit_count> steps_limited_by{};
 };
 
 /// Run `scene` from `initial` (already read; validated). Writes snapshots, diagnostics.tsv

@@ -6,15 +6,16 @@
 
 namespace sph::integrator {
 
-double particle_time_step(const Particles& p, std::size_t i, const TimeStepCriteria& c, bool hydro) {
-  double dt = std::numeric_limits<double>::infinity();
+CriterionSteps particle_criteria(const Particles& p, std::size_t i, const TimeStepCriteria& c,
+                                 bool hydro) {
+  CriterionSteps dt;
   if (!hydro) return dt;
   const double h = p.real(Field::smoothing_length)[i];
   const double vsig = p.real(Field::signal_velocity)[i];
-  if (vsig > 0) dt = std::min(dt, 2.0 * c.cfl * c.kernel_gamma * h / vsig);
+  if (vsig > 0) dt.cfl = 2.0 * c.cfl * c.kernel_gamma * h / vsig;
   const auto a = p.vec(Field::acceleration);
   const double amag = std::sqrt(a.x[i] * a.x[i] + a.y[i] * a.y[i] + a.z[i] * a.z[i]);
-  if (amag > 0) dt = std::min(dt, c.accel_factor * std::sqrt(h / amag));
+  if (amag > 0) dt.acceleration = c.accel_factor * std::sqrt(h / amag);
   const double u = p.real(Field::internal_energy)[i];
   const double du = p.real(Field::internal_energy_rate)[i];
   if (du < 0) {
@@ -23,18 +24,32 @@ double particle_time_step(const Particles& p, std::size_t i, const TimeStepCrite
     const double w = p.has(Field::pressure) && p.has(Field::density)
                          ? std::max(p.real(Field::pressure)[i], 0.0) / p.real(Field::density)[i]
                          : 0.0;
-    dt = std::min(dt, c.u_change * (u + w + c.u_floor) / -du);
+    dt.energy = c.u_change * (u + w + c.u_floor) / -du;
   }
   return dt;
 }
 
-double global_time_step(const Particles& p, const TimeStepCriteria& c, bool hydro) {
-  double dt = std::numeric_limits<double>::infinity();
+double particle_time_step(const Particles& p, std::size_t i, const TimeStepCriteria& c, bool hydro) {
+  return particle_criteria(p, i, c, hydro).min();
+}
+
+CriterionSteps global_criteria(const Particles& p, const TimeStepCriteria& c, bool hydro) {
+  double cfl = std::numeric_limits<double>::infinity(), acc = cfl, energy = cfl;
   const std::size_t n = p.size();
-  if (!hydro) return dt;
-#pragma omp parallel for reduction(min : dt) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) dt = std::min(dt, particle_time_step(p, i, c, hydro));
-  return dt;
+  if (hydro) {
+#pragma omp parallel for reduction(min : cfl, acc, energy) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const CriterionSteps d = particle_criteria(p, i, c, hydro);
+      cfl = std::min(cfl, d.cfl);
+      acc = std::min(acc, d.acceleration);
+      energy = std::min(energy, d.energy);
+    }
+  }
+  return {cfl, acc, energy};
+}
+
+double global_time_step(const Particles& p, const TimeStepCriteria& c, bool hydro) {
+  return global_criteria(p, c, hydro).min();
 }
 
 std::size_t argmin_time_step(const Particles& p, const TimeStepCriteria& c, bool hydro) {

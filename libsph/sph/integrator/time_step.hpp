@@ -10,7 +10,9 @@
 //                 pressure > 0 at u = 0, the kicks clamp u at 0 as SWIFT clamps at its minimal
 //                 energy) set steps of 0.02 s in a giant impact whose CFL step is ~20 s.
 //                 u_floor (1e-3 of the mean u) keeps the step finite where P <= 0 too.
+#include <algorithm>
 #include <cstddef>
+#include <limits>
 
 #include "sph/core/particles.hpp"
 
@@ -23,6 +25,25 @@ struct TimeStepCriteria {
   double u_floor = 0;  ///< J/kg
   double kernel_gamma = 1.936492;
 };
+
+/// The three particle criteria apart (infinity where one does not apply).
+struct CriterionSteps {
+  double cfl = std::numeric_limits<double>::infinity();
+  double acceleration = std::numeric_limits<double>::infinity();
+  double energy = std::numeric_limits<double>::infinity();
+  double min() const { return std::min({cfl, acceleration, energy}); }
+};
+
+/// What set a step: one of the criteria, or a cap (dt_max, an output or the end time).
+enum class StepLimit { cfl, acceleration, energy, gravity, dt_max, output };
+inline constexpr std::size_t step_limit_count = 6;
+inline constexpr const char* step_limit_names[step_limit_count] = {
+    "CFL", "acceleration", "energy", "gravity", "dt_max", "output times"};
+
+CriterionSteps particle_criteria(const Particles& p, std::size_t i, const TimeStepCriteria& c,
+                                 bool hydro);
+/// Each criterion's minimum over particles (exact: does not depend on the thread count).
+CriterionSteps global_criteria(const Particles& p, const TimeStepCriteria& c, bool hydro);
 
 /// The particle's time step (infinity when no criterion applies).
 double particle_time_step(const Particles& p, std::size_t i, const TimeStepCriteria& c, bool hydro);
