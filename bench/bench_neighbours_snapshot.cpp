@@ -1,10 +1,12 @@
 // Neighbour-search cost on a real particle set: reads a snapshot (its smoothing lengths as
 // written), builds the search with Wendland C2's support H = gamma h (as the giant-impact
-// scene), and for the gather and symmetric walks prints the walk time, the candidates, the
-// distance tests the hydro loops do (each particle of a group against every candidate of the
-// group: sum over groups of size x candidates), the true pairs, and how much of the distance
-// tests come from groups whose largest H exceeds 4 x their smallest (groups mixing compact
-// matter with sparse debris, where the widest member sets the list for all).
+// scene), and for the gather and symmetric walks prints: the wall time of the walk together
+// with a plain scalar distance test over every candidate (search plus brute pair test, not the
+// physics' vectorised loops); the candidates; the distance tests the hydro loops do (each
+// particle of a group against every candidate of the group: sum over groups of size x
+// candidates); the true pairs; and how much of the distance tests come from groups whose
+// largest H exceeds 4 x their smallest (groups mixing compact matter with sparse debris, where
+// the widest member sets the list for all).
 // Usage: bench_neighbours_snapshot SNAPSHOT [GROUP_SIZE=32 [SPLIT_RATIO=1.5]]
 // (SPLIT_RATIO: NeighbourSearch's split of mixed groups; 0 = none)
 #include <omp.h>
@@ -53,7 +55,7 @@ int main(int argc, char** argv) {
               "%d threads, tree build %.3f s\n",
               argv[1], n, search.group_count(), group_size, split_ratio, omp_get_max_threads(),
               t_build);
-  std::printf("%-9s | %8s %11s %13s %11s %7s | %s\n", "mode", "walk s", "candidates",
+  std::printf("%-9s | %11s %11s %13s %11s %7s | %s\n", "mode", "walk+test s", "candidates",
               "dist. tests", "true pairs", "eff.", "share of tests in groups H_max > 4 H_min");
   for (const auto mode : {tree::NeighbourMode::gather, tree::NeighbourMode::symmetric}) {
     const bool gather = mode == tree::NeighbourMode::gather;
@@ -84,7 +86,7 @@ int main(int argc, char** argv) {
       }
     }
     const double w = now() - w0;
-    std::printf("%-9s | %8.3f %11.4g %13.4g %11.4g %7.3f | %.3f (%llu groups)\n",
+    std::printf("%-9s | %11.3f %11.4g %13.4g %11.4g %7.3f | %.3f (%llu groups)\n",
                 gather ? "gather" : "symmetric", w, static_cast<double>(cand),
                 static_cast<double>(tests), static_cast<double>(pairs),
                 static_cast<double>(pairs) / static_cast<double>(tests),

@@ -10,9 +10,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <utility>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
@@ -124,10 +124,8 @@ class Simulation {
       const auto step_start = clock_type::now();
       auto [dt, limit] = time_step();
       // Land exactly on snapshot times and the end time.
-      if (std::min(t_end - time_, next_snapshot_time_ - time_) < dt) {
-        dt = std::min(t_end - time_, next_snapshot_time_ - time_);
-        limit = StepLimit::output;
-      }
+      const double to_output = std::min(t_end - time_, next_snapshot_time_ - time_);
+      if (to_output < dt) dt = to_output, limit = StepLimit::output;
       if (!(dt >= dt_floor) && time_ + dt < t_end * (1 - 1e-14) &&
           time_ + dt < next_snapshot_time_ * (1 - 1e-14))
         fail(collapse_message(dt, dt_floor));
