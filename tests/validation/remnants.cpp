@@ -13,6 +13,7 @@
 #include <numeric>
 #include <random>
 
+#include "sph/analysis/clumps.hpp"
 #include "sph/analysis/remnants.hpp"
 #include "sph/core/error.hpp"
 
@@ -95,6 +96,44 @@ TEST(Remnants, SpheresFasterThanMutualEscapeAreTwoRemnants) {
     EXPECT_EQ(r.table.groups[1].material_mass.count(101), 0u);
     EXPECT_NEAR(r.table.unbound_mass, 0.0, 1e-12);
     EXPECT_NEAR(r.table.groups[0].mass_fraction, 2.0 / 3.0, 1e-12);
+  }
+}
+
+// The spheres at 1.5 v_esc again, now joined by a thin line of light particles (a debris
+// bridge, 1e-6 of the mass) so that friends-of-friends makes them one clump. Seeded with the
+// whole clump, each sphere binds its own particles and the pair passed for one remnant; seeded
+// with the densest core it is two (masses to the bridge's 1e-6).
+TEST(Remnants, BridgedSpheresFasterThanMutualEscapeAreTwoRemnants) {
+  Particles p = two_spheres(1.5);
+  const double M1 = 1, M2 = 0.5, d = 8, vrel = 1.5 * std::sqrt(2 * (M1 + M2) / d);
+  const double h = p.real(Field::smoothing_length)[0];
+  const std::size_t start = p.size();
+  const double x0 = 0.9, x1 = d - 0.7, step = 0.5 * h;
+  const auto nb = static_cast<std::size_t>((x1 - x0) / step) + 1;
+  p.resize(start + nb);
+  for (std::size_t k = 0; k < nb; ++k) {
+    const std::size_t i = start + k;
+    const double xk = x0 + step * static_cast<double>(k);
+    p.vec(Field::position).x[i] = xk;
+    p.vec(Field::position).y[i] = 0;
+    p.vec(Field::position).z[i] = 0;
+    // velocity interpolated between the spheres' (a stretched tail)
+    const double f = xk / d;
+    p.vec(Field::velocity).x[i] = -vrel * M2 / (M1 + M2) + f * vrel;
+    p.vec(Field::velocity).y[i] = p.vec(Field::velocity).z[i] = 0;
+    p.real(Field::mass)[i] = 1e-6 / static_cast<double>(nb);
+    p.real(Field::smoothing_length)[i] = h;
+    p.integer(Field::material_id)[i] = 101;
+    p.integer(Field::particle_id)[i] = static_cast<std::int64_t>(i + 1);
+  }
+  auto o = unit_g();
+  ASSERT_EQ(analysis::find_clumps(p, o.link, 10).table.groups.size(), 1u);  // one clump
+  for (auto method : all_methods) {
+    o.potential = method;
+    const auto r = analysis::find_remnants(p, o);
+    ASSERT_EQ(r.table.groups.size(), 2u);
+    EXPECT_NEAR(r.table.groups[0].mass, 1.0, 1e-6);
+    EXPECT_NEAR(r.table.groups[1].mass, 0.5, 1e-6);
   }
 }
 

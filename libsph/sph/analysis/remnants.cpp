@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "sph/analysis/clumps.hpp"
+#include "sph/analysis/shrinking_sphere.hpp"
 #include "sph/core/error.hpp"
 
 namespace sph::analysis {
@@ -41,13 +42,14 @@ Moments moments(const Particles& p, std::span<const std::uint32_t> members) {
 /// Specific energy of each candidate relative to the remnant `members` (negative = bound).
 void binding_energy(const Particles& p, std::span<const std::uint32_t> members,
                     std::span<const std::uint32_t> candidates, const Moments& mo,
-                    const RemnantOptions& opt, PotentialMethod method, std::vector<double>& e) {
+                    const RemnantOptions& opt, BoundCriterion criterion, PotentialMethod method,
+                    std::vector<double>& e) {
   const PotentialOptions po{method, opt.G, opt.opening_angle};
   const auto m = p.real(Field::mass);
   const auto x = p.vec(Field::position);
   const auto v = p.vec(Field::velocity);
   e.resize(candidates.size());
-  if (opt.criterion == BoundCriterion::energy) {
+  if (criterion == BoundCriterion::energy) {
     remnant_potential(x, m, members, candidates, mo.R, po, e);
   } else {
     // miluphcuda: the two-body escape speed, phi = -G (M_-i + m_i) / r.
@@ -69,6 +71,41 @@ void binding_energy(const Particles& p, std::span<const std::uint32_t> members,
     const double dv[3] = {v.x[i] - mo.V[0], v.y[i] - mo.V[1], v.z[i] - mo.V[2]};
     e[static_cast<std::size_t>(k)] += 0.5 * (dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
   }
+}
+
+// Step 1's seed: the clump's remaining members within the radius that holds a quarter of
+// their mass about their densest concentration (shrinking_sphere.hpp): within one body if
+// the largest holds a quarter of the clump (a half-mass sphere about the lighter of two near
+// equal bodies reaches into the other), and heavy enough to bind the rest of its body. A clump can span two bodies joined by a
+// bridge of debris; seeded with both, each body binds its own particles and the pair passes
+// for one remnant even when it flies apart. Seeded with one core, the other body joins only if
+// its particles are bound to the first.
+std::vector<std::uint32_t> seed_core(const Particles& p, const std::vector<std::uint32_t>& clump,
+                                     const std::vector<std::uint8_t>& taken) {
+  const auto m = p.real(Field::mass);
+  const auto x = p.vec(Field::position);
+  std::vector<std::uint32_t> rest;
+  for (std::uint32_t i : clump)
+    if (!taken[i]) rest.push_back(i);
+  if (rest.empty()) return rest;
+  const std::array<double, 3> centre = shrinking_sphere_centre(p, rest);
+  std::vector<std::pair<double, std::uint32_t>> by_distance;
+  double total = 0;
+  for (std::uint32_t i : rest) {
+    const double dx = x.x[i] - centre[0], dy = x.y[i] - centre[1], dz = x.z[i] - centre[2];
+    by_distance.emplace_back(dx * dx + dy * dy + dz * dz, i);
+    total += m[i];
+  }
+  std::sort(by_distance.begin(), by_distance.end());
+  std::vector<std::uint32_t> seed;
+  double enclosed = 0;
+  for (const auto& [d2, i] : by_distance) {
+    if (enclosed >= 0.25 * total) break;
+    seed.push_back(i);
+    enclosed += m[i];
+  }
+  std::sort(seed.begin(), seed.end());
+  return seed;
 }
 
 }  // namespace
@@ -115,37 +152,49 @@ RemnantResult find_remnants(const Particles& p, const RemnantOptions& opt) {
       if (best != SIZE_MAX && clumps.table.groups[c].mass < best_mass) break;
     }
     if (best == SIZE_MAX) break;
-    tried[best] = 1;
-    std::vector<std::uint32_t> members;
-    for (std::uint32_t i : clumps.members[best])
-      if (!taken[i]) members.push_back(i);
+    std::vector<std::uint32_t> members =
+        seed_core(p, clumps.members[best], taken);
     std::vector<std::uint32_t> candidates;
     for (std::size_t i = 0; i < n; ++i)
       if (!taken[i]) candidates.push_back(static_cast<std::uint32_t>(i));
 
-    // 2-4. Iterate to a fixed point.
-    // The tree's iteration starts from the monopole's fixed point (remnants.hpp, step 4).
-    PotentialMethod method =
-        res.method == PotentialMethod::tree ? PotentialMethod::monopole : res.method;
+    // 2-4. Iterate to a fixed point, in stages (remnants.hpp, step 4): the two-body criterion
+    // over every remaining particle; with the energy criterion, then its own fixed point over
+    // that set (with the tree: the monopole's first, then the tree's).
+    std::vector<std::pair<BoundCriterion, PotentialMethod>> stages{
+        {BoundCriterion::miluphcuda, res.method}};
+    if (opt.criterion == BoundCriterion::energy) {
+      if (res.method == PotentialMethod::tree)
+        stages.emplace_back(BoundCriterion::energy, PotentialMethod::monopole);
+      stages.emplace_back(BoundCriterion::energy, res.method);
+    }
     int it = 0;
     bool converged = false;
-    while (it < opt.max_iterations && !members.empty()) {
-      ++it;
-      const Moments mo = moments(p, members);
-      binding_energy(p, members, candidates, mo, opt, method, e);
-      std::vector<std::uint32_t> next;
-      for (std::size_t k = 0; k < candidates.size(); ++k)
-        if (e[k] < 0) next.push_back(candidates[k]);
-      if (next == members) {
-        if (method == res.method) {
+    for (std::size_t st = 0; st < stages.size(); ++st) {
+      const auto [criterion, method] = stages[st];
+      if (st == 1) candidates = members;  // the energy criterion only removes from the two-body set
+      converged = false;
+      while (it < opt.max_iterations && !members.empty()) {
+        ++it;
+        const Moments mo = moments(p, members);
+        binding_energy(p, members, candidates, mo, opt, criterion, method, e);
+        std::vector<std::uint32_t> next;
+        for (std::size_t k = 0; k < candidates.size(); ++k)
+          if (e[k] < 0) next.push_back(candidates[k]);
+        const bool same = next == members;
+        members = std::move(next);
+        if (same) {
           converged = true;
           break;
         }
-        method = res.method;
       }
-      members = std::move(next);
     }
-    if (members.size() < opt.min_particles) continue;  // dissolved: try the next seed
+    // Dissolved: try the next seed. Otherwise the clump's other particles may seed again (a
+    // clump can hold two bodies).
+    if (members.size() < opt.min_particles) {
+      tried[best] = 1;
+      continue;
+    }
     if (!converged) res.converged = false;
     for (std::uint32_t i : members) taken[i] = 1;
 

@@ -2,20 +2,29 @@
 // `analyze remnants`: gravitationally bound remnants by bound-mass iteration, as miluphcuda's
 // aggregates (VALIDATION.md "Impact outcomes"; Schaefer et al. 2016) and the usual giant-impact
 // analyses (e.g. Marcus et al. 2009, Carter et al. 2018):
-//  1. Seed with the most massive friends-of-friends clump among the particles not yet in a
-//     remnant (clumps.hpp, same link rule as `analyze clumps`).
+//  1. Seed with the core of the most massive friends-of-friends clump among the particles not
+//     yet in a remnant (clumps.hpp, same link rule as `analyze clumps`): its members within
+//     the sphere that holds a quarter of their mass about their densest concentration
+//     (shrinking_sphere.hpp). A clump may span two bodies joined by a debris bridge.
 //  2. From the members, take the mass M, centre of mass R and velocity V.
 //  3. Every remaining particle i is a member iff it is bound to the remnant:
-//       energy (default):  e_i = |v_i - V|^2 / 2 + phi_members(x_i) < 0, phi from the members
-//                          without i (remnant_potential.hpp: direct sum up to
-//                          direct_limit particles, else the tree);
 //       miluphcuda:        |v_i - V| < sqrt(2 G (M_-i + m_i) / |x_i - R|), the two-body escape
-//                          speed with M_-i the members' mass without i.
+//                          speed with M_-i the members' mass without i;
+//       energy (default):  first the miluphcuda fixed point (steps 2-4); then, among its
+//                          members only, e_i = |v_i - V|^2 / 2 + phi_members(x_i) < 0, phi
+//                          from the members without i (remnant_potential.hpp: direct sum up
+//                          to direct_limit particles, else the tree).
+//     Why the two stages: with the members' own potential a second body that has begun to
+//     join binds the rest of itself, so that a companion flying away on a hit-and-run orbit
+//     was absorbed through a tidal bridge, a few particles per iteration (measured on the 1e6
+//     giant impact at t = 9968 s: one remnant of 0.9997 for a pair whose two-body energy is
+//     positive). The two-body stage counts only the remnant's mass, as a point, so the
+//     companion joins only if it is bound to that; the energy stage can only remove.
 //  4. Repeat 2-3 until the membership does not change (convergence: the member set is
-//     identical in two successive iterations), at most max_iterations (then the last set is
-//     kept and `converged` is false). With the tree, the iteration first converges on the
-//     cheap monopole potential about R, then goes on with the tree until its own fixed point:
-//     the answer is the tree's fixed point, reached in fewer tree evaluations.
+//     identical in two successive iterations), at most max_iterations in all (then the last
+//     set is kept and `converged` is false). With the tree, the energy stage first converges
+//     on the cheap monopole potential about R, then goes on with the tree until its own fixed
+//     point: the answer is the tree's fixed point, reached in fewer tree evaluations.
 //  5. Take the next remnant from what is left (back to 1), until max_remnants are found or no
 //     seed clump has min_particles remaining particles. A seed that keeps fewer than
 //     min_particles members is dropped.
