@@ -4,6 +4,7 @@
 # collided at 45 degrees and 1.2 mutual escape speeds by `icgen impact`, run by sphrun
 # (hydro, artificial viscosity, self-gravity; scene.toml beside this script), then:
 #   $OUT/remnants.tsv   bound remnants of the last snapshot (analyze remnants)
+#   $OUT/disk.tsv       planet, disk and escaping matter about the largest (analyze disk)
 #   $OUT/run.pvd        the run as a ParaView time series (analyze vtk)
 #   $OUT/impact.png     quick look at the last snapshot, density in the orbit plane
 # Knobs (environment):
@@ -64,7 +65,8 @@ else
 fi
 last=$(ls "$OUT"/run/snapshot_*.h5 | sort | tail -n 1)
 "$ANALYZE" remnants "$last" | tee "$OUT/remnants.tsv"
+"$ANALYZE" disk "$last" > "$OUT/disk.tsv"
 "$ANALYZE" vtk "$OUT/run" -o "$OUT/run.pvd"
 "$ANALYZE" image "$last" --field Densities --projection xy -o "$OUT/impact.png"
 echo "giant-impact: done in $((SECONDS - start)) s; open $OUT/run.pvd in ParaView," \
-  "quick look $OUT/impact.png, remnants in $OUT/remnants.tsv" >&2
+  "quick look $OUT/impact.png, remnants in $OUT/remnants.tsv, disk in $OUT/disk.tsv" >&2

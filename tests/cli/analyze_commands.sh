@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# analyze vtk/clumps/remnants/profile/image/conservation from the command line, and the bad
+# analyze vtk/clumps/remnants/disk/profile/image/conservation from the command line, and the bad
 # inputs the issue lists (empty file, run folder without snapshots, snapshot without
 # velocities or potentials where needed): each exits 1 with one line naming the file.
 set -euo pipefail
@@ -51,6 +51,12 @@ import json, sys; d = json.load(sys.stdin); r = d['remnants']
 assert len(r) == 2 and r[0]['n_particles'] == 3000 and r[1]['n_particles'] == 1000, r
 assert 'spin_period' in r[0] and 'escaping_mass' in d"
 "$ANALYZE" remnants - < run/snapshot_0000.h5 | head -1 | grep -q $'\tspin_period\t' || fail "remnants tsv from stdin"
+# disk: the companion recedes at 1.5 v_esc: planet 3000, escaping 1000, no disk
+"$ANALYZE" disk run/snapshot_0000.h5 --format json | "$PYTHON" -c "
+import json, sys; d = json.load(sys.stdin); c = {x['component']: x for x in d['components']}
+assert c['planet']['n_particles'] == 3000 and c['escaping']['n_particles'] == 1000, c
+assert c['disk']['n_particles'] == 0 and d['predicted_satellite_mass'] == 0, d"
+"$ANALYZE" disk run/snapshot_0000.h5 2> /dev/null | head -1 | grep -q $'^component\tn_particles\tmass\tmass_fraction\tx\ty\tz\tvx\tvy\tvz\tmass_400\tmass_401\tspin_period\tL_x\tL_y\tL_z$' || fail "disk header"
 "$ANALYZE" profile run/snapshot_0000.h5 --bins 10 | head -1 | grep -q '^r,m_enc,rho,P,T,u,material_id' || fail "profile header"
 "$ANALYZE" image run/snapshot_0000.h5 --field Densities -o pic.png
 "$PYTHON" -c "import sys; sys.exit(open('pic.png','rb').read(8) != b'\x89PNG\r\n\x1a\n')" || fail "not a PNG"
@@ -71,6 +77,7 @@ expect_error "emptyrun" "$ANALYZE" vtk emptyrun -o e.pvd
 expect_error "emptyrun" "$ANALYZE" conservation emptyrun
 expect_error "Velocities" "$ANALYZE" remnants novel.h5
 expect_error "novel.h5" "$ANALYZE" remnants novel.h5
+expect_error "Velocities" "$ANALYZE" disk novel.h5
 expect_error "Potentials" "$ANALYZE" profile run/snapshot_0000.h5 --center potential
 expect_error "Temperatures" "$ANALYZE" image run/snapshot_0000.h5 --field Temperatures -o t.png
 [ ! -e e.pvd ] && [ ! -e t.png ] || fail "output left behind after an error"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # samples/giant-impact/run.sh (the main job) end to end at a tiny size, then resumed:
 #  1. 150 particles per body, 0.3 t_dyn of settling, the run to T_END = 600 s (before contact,
-#     ~3100 s): remnants.tsv, run.pvd and impact.png exist, the last snapshot is at 600 s and
+#     ~3100 s): remnants.tsv, disk.tsv, run.pvd and impact.png exist, the last snapshot is at 600 s and
 #     holds both bodies' particles with unique IDs;
 #  2. RESUME=1 with T_END = 1200 s: the bodies and the set-up are kept (ic.h5 not rewritten,
 #     "resuming" said for it and for the checkpoint), and the run continues from its 600 s
@@ -17,7 +17,7 @@ run() {
     > "$work/stdout.txt" 2> "$work/stderr.txt" || { cat "$work/stderr.txt" >&2; exit 1; }
 }
 run env T_END=600
-for f in target.h5 ic.h5 run/checkpoint.h5 remnants.tsv run.pvd impact.png; do
+for f in target.h5 ic.h5 run/checkpoint.h5 remnants.tsv disk.tsv run.pvd impact.png; do
   [ -s "$work/out/$f" ] || fail "missing $f after the first run"
 done
 check() {  # expected time of the last snapshot

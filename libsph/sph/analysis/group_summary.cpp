@@ -11,18 +11,14 @@
 
 namespace sph::analysis {
 
-namespace {
-
-std::string num(double v) {
+std::string format_number(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (std::isnan(v)) return "nan";
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.12g", v);
   return buf;
 }
-std::string json_num(double v) { return std::isfinite(v) ? num(v) : "null"; }
-
-}  // namespace
+std::string format_json_number(double v) { return std::isfinite(v) ? format_number(v) : "null"; }
 
 GroupSummary summarise_group(const Particles& particles, std::span<const std::uint32_t> members,
                              bool spin) {
@@ -91,17 +87,17 @@ std::string format_tsv(const GroupTable& t) {
   if (spin) s << "\tspin_period\tL_x\tL_y\tL_z";
   s << "\n";
   for (const auto& g : t.groups) {
-    s << g.id << '\t' << g.n_particles << '\t' << num(g.mass) << '\t' << num(g.mass_fraction);
-    for (double c : g.com) s << '\t' << num(c);
-    for (double c : g.velocity) s << '\t' << num(c);
+    s << g.id << '\t' << g.n_particles << '\t' << format_number(g.mass) << '\t' << format_number(g.mass_fraction);
+    for (double c : g.com) s << '\t' << format_number(c);
+    for (double c : g.velocity) s << '\t' << format_number(c);
     for (auto id : t.materials) {
       auto it = g.material_mass.find(id);
-      s << '\t' << num(it == g.material_mass.end() ? 0.0 : it->second);
+      s << '\t' << format_number(it == g.material_mass.end() ? 0.0 : it->second);
     }
     if (spin) {
-      s << '\t' << num(g.spin_period.value_or(std::nan("")));
+      s << '\t' << format_number(g.spin_period.value_or(std::nan("")));
       for (int c = 0; c < 3; ++c)
-        s << '\t' << num(g.angular_momentum ? (*g.angular_momentum)[static_cast<std::size_t>(c)]
+        s << '\t' << format_number(g.angular_momentum ? (*g.angular_momentum)[static_cast<std::size_t>(c)]
                                             : std::nan(""));
     }
     s << "\n";
@@ -111,28 +107,28 @@ std::string format_tsv(const GroupTable& t) {
 
 std::string format_json(const GroupTable& t) {
   std::ostringstream s;
-  s << "{\"total_mass\": " << json_num(t.total_mass)
-    << ", \"unbound_mass\": " << json_num(t.unbound_mass);
-  for (const auto& [k, v] : t.extra_totals) s << ", \"" << k << "\": " << json_num(v);
+  s << "{\"total_mass\": " << format_json_number(t.total_mass)
+    << ", \"unbound_mass\": " << format_json_number(t.unbound_mass);
+  for (const auto& [k, v] : t.extra_totals) s << ", \"" << k << "\": " << format_json_number(v);
   s << ", \"" << t.kind << "\": [";
   const bool spin = t.kind == "remnants";
   for (std::size_t k = 0; k < t.groups.size(); ++k) {
     const auto& g = t.groups[k];
     s << (k ? ",\n  " : "\n  ") << "{\"id\": " << g.id << ", \"n_particles\": " << g.n_particles
-      << ", \"mass\": " << json_num(g.mass) << ", \"mass_fraction\": " << json_num(g.mass_fraction)
-      << ", \"x\": " << json_num(g.com[0]) << ", \"y\": " << json_num(g.com[1])
-      << ", \"z\": " << json_num(g.com[2]) << ", \"vx\": " << json_num(g.velocity[0])
-      << ", \"vy\": " << json_num(g.velocity[1]) << ", \"vz\": " << json_num(g.velocity[2]);
+      << ", \"mass\": " << format_json_number(g.mass) << ", \"mass_fraction\": " << format_json_number(g.mass_fraction)
+      << ", \"x\": " << format_json_number(g.com[0]) << ", \"y\": " << format_json_number(g.com[1])
+      << ", \"z\": " << format_json_number(g.com[2]) << ", \"vx\": " << format_json_number(g.velocity[0])
+      << ", \"vy\": " << format_json_number(g.velocity[1]) << ", \"vz\": " << format_json_number(g.velocity[2]);
     for (auto id : t.materials) {
       auto it = g.material_mass.find(id);
-      s << ", \"mass_" << id << "\": " << json_num(it == g.material_mass.end() ? 0.0 : it->second);
+      s << ", \"mass_" << id << "\": " << format_json_number(it == g.material_mass.end() ? 0.0 : it->second);
     }
     if (spin) {
-      s << ", \"spin_period\": " << json_num(g.spin_period.value_or(std::nan("")));
+      s << ", \"spin_period\": " << format_json_number(g.spin_period.value_or(std::nan("")));
       const char* names[3] = {"L_x", "L_y", "L_z"};
       for (int c = 0; c < 3; ++c)
         s << ", \"" << names[c] << "\": "
-          << json_num(g.angular_momentum ? (*g.angular_momentum)[static_cast<std::size_t>(c)]
+          << format_json_number(g.angular_momentum ? (*g.angular_momentum)[static_cast<std::size_t>(c)]
                                          : std::nan(""));
     }
     s << "}";

@@ -46,6 +46,10 @@ struct GroupTable {
 /// The material IDs present (ascending); empty without MaterialIDs.
 std::vector<std::int64_t> materials_present(const Particles& particles);
 
+/// Numbers in the tables: 12 significant digits, "inf"/"nan"; JSON: non-finite as null.
+std::string format_number(double v);
+std::string format_json_number(double v);
+
 std::string format_tsv(const GroupTable& table);
 std::string format_json(const GroupTable& table);
 

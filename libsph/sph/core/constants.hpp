@@ -21,6 +21,8 @@ inline constexpr double earth_radius = 6.3781e6;
 inline constexpr double mars_mass = 6.4171e23;
 /// Mars volumetric mean radius, m (NASA Mars fact sheet).
 inline constexpr double mars_radius = 3.3895e6;
+/// Moon mean density, kg/m^3 (NASA Moon fact sheet).
+inline constexpr double moon_density = 3344.0;
 /// Solar mass, kg (IAU 2015 nominal GM_sun / CODATA 2018 G).
 inline constexpr double sun_mass = 1.98841e30;
 /// Astronomical unit, m (IAU 2012 Resolution B2, exact).
