@@ -156,12 +156,14 @@ DiskResult find_disk(const Particles& p, const DiskOptions& opt) {
   // would take only the particle's own mass as the planet's partner.
   const std::size_t n_comp = seed.table.groups.size();
   std::vector<GroupSummary> companions(n_comp);
+  std::vector<std::uint32_t> companion_first(n_comp, 0);  // a member, to read its class
   for (std::size_t k = 1; k < n_comp; ++k) {
     std::vector<std::uint32_t> mem;
     for (std::size_t i = 0; i < n; ++i)
       if (seed.remnant_id[i] == static_cast<std::int64_t>(k + 1))
         mem.push_back(static_cast<std::uint32_t>(i));
     companions[k] = summarise_group(p, mem);
+    companion_first[k] = mem.front();
   }
   const auto v = p.vec(Field::velocity);
   const double G = opt.remnant.G;
@@ -181,10 +183,8 @@ DiskResult find_disk(const Particles& p, const DiskOptions& opt) {
       const GroupSummary& c = companions[k];
       std::array<double, 3> d, u;
       for (std::size_t j = 0; j < 3; ++j) d[j] = c.com[j] - f.R[j], u[j] = c.velocity[j] - f.V[j];
-      // Its members are all in one class: the first tells whether it is in the planet now.
-      std::size_t first = 0;
-      while (seed.remnant_id[first] != static_cast<std::int64_t>(k + 1)) ++first;
-      const bool member = res.component[first] == DiskComponent::planet;
+      // Its members are all in one class: one of them tells whether it is in the planet now.
+      const bool member = res.component[companion_first[k]] == DiskComponent::planet;
       companion_class[k] = classify(d, u, c.mass, member ? f.M - c.mass : f.M, G, f.radius,
                                     companion_a_eq[k]);
     }
@@ -192,8 +192,8 @@ DiskResult find_disk(const Particles& p, const DiskOptions& opt) {
 #pragma omp parallel for schedule(static)
     for (std::int64_t ii = 0; ii < sn; ++ii) {
       const auto i = static_cast<std::size_t>(ii);
-      const auto k = static_cast<std::size_t>(seed.remnant_id[i] - 1);
       if (seed.remnant_id[i] >= 2) {
+        const auto k = static_cast<std::size_t>(seed.remnant_id[i] - 1);
         next[i] = companion_class[k];
         a_eq[i] = companion_a_eq[k];
       } else {
