@@ -152,8 +152,8 @@ DiskResult find_disk(const Particles& p, const DiskOptions& opt) {
               near_body(i, start, radius0);
 
   // Companions: the other bound remnants, each classified as one body on its orbit (as Timpe
-  // et al. 2023 treat a second remnant), not particle by particle, whose two-body energy
-  // would take only the particle's own mass as the planet's partner.
+  // et al. 2023 treat a second remnant). Particle by particle, each member would be judged by
+  // the planet's pull on its own mass, not the pair's orbit.
   const std::size_t n_comp = seed.table.groups.size();
   std::vector<GroupSummary> companions(n_comp);
   std::vector<std::uint32_t> companion_first(n_comp, 0);  // a member, to read its class

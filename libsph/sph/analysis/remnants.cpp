@@ -74,12 +74,11 @@ void binding_energy(const Particles& p, std::span<const std::uint32_t> members,
 }
 
 // Step 1's seed: the clump's remaining members within the radius that holds a quarter of
-// their mass about their densest concentration (shrinking_sphere.hpp): within one body if
-// the largest holds a quarter of the clump (a half-mass sphere about the lighter of two near
-// equal bodies reaches into the other), and heavy enough to bind the rest of its body. A clump can span two bodies joined by a
-// bridge of debris; seeded with both, each body binds its own particles and the pair passes
-// for one remnant even when it flies apart. Seeded with one core, the other body joins only if
-// its particles are bound to the first.
+// their mass about their densest concentration (shrinking_sphere.hpp). That sphere lies within
+// one body if the largest holds a quarter of the clump (a half-mass sphere about the lighter of
+// two near-equal bodies reaches into the other), and is heavy enough to bind the rest of its
+// body. A clump can span two bodies joined by a bridge of debris; seeded with both, each body
+// bound its own particles and the pair passed for one remnant even when it flew apart.
 std::vector<std::uint32_t> seed_core(const Particles& p, const std::vector<std::uint32_t>& clump,
                                      const std::vector<std::uint8_t>& taken) {
   const auto m = p.real(Field::mass);
@@ -152,8 +151,7 @@ RemnantResult find_remnants(const Particles& p, const RemnantOptions& opt) {
       if (best != SIZE_MAX && clumps.table.groups[c].mass < best_mass) break;
     }
     if (best == SIZE_MAX) break;
-    std::vector<std::uint32_t> members =
-        seed_core(p, clumps.members[best], taken);
+    std::vector<std::uint32_t> members = seed_core(p, clumps.members[best], taken);
     std::vector<std::uint32_t> candidates;
     for (std::size_t i = 0; i < n; ++i)
       if (!taken[i]) candidates.push_back(static_cast<std::uint32_t>(i));
