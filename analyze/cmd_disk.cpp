@@ -13,7 +13,7 @@
 namespace {
 
 struct Options {
-  std::string input, format = "tsv";
+  std::string input, format = "tsv", write_ids;
   sph::analysis::DiskOptions d;
 };
 
@@ -42,16 +42,25 @@ sph::app::Subcommand disk_command("analyze", [](CLI::App& parent) {
       ->capture_default_str();
   cmd->add_option("--max-iterations", o->d.max_iterations, "of the planet's membership")
       ->capture_default_str();
+  cmd->add_option("--write-ids", o->write_ids,
+                  "write the snapshot with DiskComponents (0 planet, 1 disk, 2 escaping) to this "
+                  "file, e.g. to colour them in ParaView after analyze vtk");
   cmd->callback([o] {
     sph::io::ReadOptions read;
     read.required = {sph::Field::position, sph::Field::velocity, sph::Field::mass,
                      sph::Field::smoothing_length, sph::Field::density};
-    const sph::io::Snapshot snap = sph::io::read_snapshot(o->input, read);
+    sph::io::Snapshot snap = sph::io::read_snapshot(o->input, read);
     const auto res = sph::analysis::find_disk(snap.particles, o->d);
     if (!res.converged)
       sph::app::warn("analyze", o->input + ": the planet's membership did not converge in " +
                                     std::to_string(o->d.max_iterations) +
                                     " iterations; the last one is reported");
+    if (!o->write_ids.empty()) {
+      snap.particles.require(sph::Field::disk_component);
+      auto ids = snap.particles.integer(sph::Field::disk_component);
+      for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(res.component[i]);
+      sph::io::write_snapshot(o->write_ids, snap, {sph::Field::disk_component});
+    }
     const auto materials = sph::analysis::materials_present(snap.particles);
     if (o->format == "tsv")
       std::cerr << "analyze: disk: planet_radius " << res.planet_radius

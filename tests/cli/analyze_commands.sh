@@ -56,6 +56,8 @@ assert 'spin_period' in r[0] and 'escaping_mass' in d"
 import json, sys; d = json.load(sys.stdin); c = {x['component']: x for x in d['components']}
 assert c['planet']['n_particles'] == 3000 and c['escaping']['n_particles'] == 1000, c
 assert c['disk']['n_particles'] == 0 and d['predicted_satellite_mass'] == 0, d"
+"$ANALYZE" disk run/snapshot_0000.h5 --write-ids disk_ids.h5 > /dev/null 2>&1
+"$PYTHON" -c "import h5py; a = h5py.File('disk_ids.h5')['PartType0/DiskComponents'][:]; assert (a == 0).sum() == 3000 and (a == 2).sum() == 1000"
 "$ANALYZE" disk run/snapshot_0000.h5 2> /dev/null | head -1 | grep -q $'^component\tn_particles\tmass\tmass_fraction\tx\ty\tz\tvx\tvy\tvz\tmass_400\tmass_401\tspin_period\tL_x\tL_y\tL_z$' || fail "disk header"
 "$ANALYZE" profile run/snapshot_0000.h5 --bins 10 | head -1 | grep -q '^r,m_enc,rho,P,T,u,material_id' || fail "profile header"
 "$ANALYZE" image run/snapshot_0000.h5 --field Densities -o pic.png

@@ -65,9 +65,11 @@ constexpr std::array<FieldInfo, field_count> table{{
     {Field::peak_pressure, "peak_pressure", "PeakPressures", "", K::real, pressure_dim, true,
      "Highest pressure each particle has reached"},
     {Field::clump_id, "clump_id", "ClumpIDs", "", K::integer, none, true,
-     "Friends-of-friends clump of each particle (-1: none)"},
+     "Friends-of-friends clump of each particle (1 = most massive, 0: none)"},
     {Field::remnant_id, "remnant_id", "RemnantIDs", "", K::integer, none, true,
-     "Bound remnant of each particle (-1: unbound)"},
+     "Bound remnant of each particle (1 = most massive, 0: none)"},
+    {Field::disk_component, "disk_component", "DiskComponents", "", K::integer, none, true,
+     "Planet (0), disk (1) or escaping (2) about the largest remnant"},
 }};
 
 constexpr bool table_in_enum_order() {

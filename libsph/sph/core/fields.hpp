@@ -37,6 +37,7 @@ enum class Field : std::uint8_t {
   peak_pressure,
   clump_id,
   remnant_id,
+  disk_component,  // analyze disk: 0 planet, 1 disk, 2 escaping
   count_  // number of fields, keep last
 };
 
