@@ -13,7 +13,7 @@ namespace sph::analysis {
 namespace {
 
 struct Frame {
-  double M = 0, radius = 0, body_mass = 0;
+  double M = 0, radius = 0;  // M: the planet members' mass; radius: R_p
   std::array<double, 3> R{0, 0, 0}, V{0, 0, 0};
 };
 
@@ -38,7 +38,6 @@ void body_frame(const Particles& p, const std::vector<char>& body, Frame& f) {
     f.R[c] = sx[c] / M;
     f.V[c] = sv[c] / M;
   }
-  f.body_mass = M;
   f.radius = std::cbrt(3.0 * volume / (4.0 * constants::pi));
 }
 
