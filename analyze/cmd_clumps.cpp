@@ -9,6 +9,7 @@
 #include "sph/app/subcommands.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/io/streams.hpp"
+#include "write_ids.hpp"
 
 namespace {
 
@@ -45,12 +46,8 @@ sph::app::Subcommand clumps_command("analyze", [](CLI::App& parent) {
     rule.b = o->link;
     rule.absolute = o->absolute;
     const auto cat = sph::analysis::find_clumps(snap.particles, rule, o->min_particles);
-    if (!o->write_ids.empty()) {
-      snap.particles.require(sph::Field::clump_id);
-      auto ids = snap.particles.integer(sph::Field::clump_id);
-      std::copy(cat.clump_id.begin(), cat.clump_id.end(), ids.begin());
-      sph::io::write_snapshot(o->write_ids, snap, {sph::Field::clump_id});
-    }
+    if (!o->write_ids.empty())
+      analyze_cli::write_with_ids(o->write_ids, snap, sph::Field::clump_id, cat.clump_id);
     sph::io::write_standard_output(o->format == "json" ? sph::analysis::format_json(cat.table)
                                                        : sph::analysis::format_tsv(cat.table));
   });

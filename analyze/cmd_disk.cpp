@@ -1,14 +1,18 @@
 // analyze disk SNAP [--format tsv|json]: planet, disk and escaping matter by Keplerian orbits
 // about the largest remnant (sph/analysis/disk.hpp).
+#include <algorithm>
+#include <cstdint>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "sph/analysis/disk.hpp"
 #include "sph/app/program.hpp"
 #include "sph/app/subcommands.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/io/streams.hpp"
+#include "write_ids.hpp"
 
 namespace {
 
@@ -56,10 +60,10 @@ sph::app::Subcommand disk_command("analyze", [](CLI::App& parent) {
                                     std::to_string(o->d.max_iterations) +
                                     " iterations; the last one is reported");
     if (!o->write_ids.empty()) {
-      snap.particles.require(sph::Field::disk_component);
-      auto ids = snap.particles.integer(sph::Field::disk_component);
-      for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(res.component[i]);
-      sph::io::write_snapshot(o->write_ids, snap, {sph::Field::disk_component});
+      std::vector<std::int64_t> ids(res.component.size());
+      std::transform(res.component.begin(), res.component.end(), ids.begin(),
+                     [](auto c) { return static_cast<std::int64_t>(c); });
+      analyze_cli::write_with_ids(o->write_ids, snap, sph::Field::disk_component, ids);
     }
     const auto materials = sph::analysis::materials_present(snap.particles);
     if (o->format == "tsv")

@@ -8,6 +8,7 @@
 #include "sph/app/subcommands.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/io/streams.hpp"
+#include "write_ids.hpp"
 
 namespace {
 
@@ -72,12 +73,8 @@ sph::app::Subcommand remnants_command("analyze", [](CLI::App& parent) {
       sph::app::warn("analyze", o->input + ": bound-mass iteration did not converge in " +
                                     std::to_string(o->r.max_iterations) +
                                     " iterations; the last membership is reported");
-    if (!o->write_ids.empty()) {
-      snap.particles.require(sph::Field::remnant_id);
-      auto ids = snap.particles.integer(sph::Field::remnant_id);
-      std::copy(res.remnant_id.begin(), res.remnant_id.end(), ids.begin());
-      sph::io::write_snapshot(o->write_ids, snap, {sph::Field::remnant_id});
-    }
+    if (!o->write_ids.empty())
+      analyze_cli::write_with_ids(o->write_ids, snap, sph::Field::remnant_id, res.remnant_id);
     if (o->format == "tsv")
       std::cerr << "analyze: remnants: total_mass " << res.table.total_mass << " unbound_mass "
                 << res.table.unbound_mass << " escaping_mass "
