@@ -1,5 +1,6 @@
 // Tillotson EOS: pressures against the published formula, continuity across the region
-// boundaries, c^2 against dP/drho along the adiabat, P(rho0, 0) = 0, temperature round trip.
+// boundaries, c^2 against dP/drho along the adiabat (blended in the hybrid region, and bounded
+// in far-expanded debris), P(rho0, 0) = 0, temperature round trip.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,16 +27,44 @@ const std::vector<Published> kPublished = {
 
 // Melosh (1989) eqs. AII-1 (compressed), AII-2 (expanded) and the linear blend in u between
 // E_iv and E_cv (Benz & Asphaug 1999), written once, from the paper.
-double melosh_pressure(const Published& p, double rho, double u) {
+double melosh_compressed(const Published& p, double rho, double u) {
   const double eta = rho / p.rho0, mu = eta - 1.0;
   const double omega = u / (p.E0 * eta * eta) + 1.0;
-  const double Pc = (p.a + p.b / omega) * rho * u + p.A * mu + p.B * mu * mu;
+  return (p.a + p.b / omega) * rho * u + p.A * mu + p.B * mu * mu;
+}
+double melosh_expanded(const Published& p, double rho, double u) {
+  const double eta = rho / p.rho0, mu = eta - 1.0;
+  const double omega = u / (p.E0 * eta * eta) + 1.0;
   const double z = p.rho0 / rho - 1.0;
-  const double Pe = p.a * rho * u +
-                    (p.b * rho * u / omega + p.A * mu * std::exp(-p.beta * z)) * std::exp(-p.alpha * z * z);
-  if (rho >= p.rho0 || u <= p.E_iv) return Pc;
-  if (u >= p.E_cv) return Pe;
-  return ((u - p.E_iv) * Pe + (p.E_cv - u) * Pc) / (p.E_cv - p.E_iv);
+  return p.a * rho * u +
+         (p.b * rho * u / omega + p.A * mu * std::exp(-p.beta * z)) * std::exp(-p.alpha * z * z);
+}
+double melosh_pressure(const Published& p, double rho, double u) {
+  if (rho >= p.rho0 || u <= p.E_iv) return melosh_compressed(p, rho, u);
+  if (u >= p.E_cv) return melosh_expanded(p, rho, u);
+  return ((u - p.E_iv) * melosh_expanded(p, rho, u) + (p.E_cv - u) * melosh_compressed(p, rho, u)) /
+         (p.E_cv - p.E_iv);
+}
+
+// (dP/drho)_s of a pressure function P(rho, u): central difference along the adiabat
+// du/drho = P/rho^2, each side reached by one RK4 step of h = 1e-4 rho (truncation ~1e-8
+// relative).
+template <class Pressure>
+double adiabatic_c2(Pressure P, double rho, double u) {
+  auto step = [&](double h) {
+    auto f = [&](double r, double uu) { return P(r, uu) / (r * r); };
+    const double k1 = f(rho, u), k2 = f(rho + h / 2, u + h / 2 * k1), k3 = f(rho + h / 2, u + h / 2 * k2),
+                 k4 = f(rho + h, u + h * k3);
+    return u + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  };
+  const double h = 1e-4 * rho;
+  return (P(rho + h, step(h)) - P(rho - h, step(-h))) / (2 * h);
+}
+
+sph::eos::Material without_sound_speed_floor(int id) {
+  sph::eos::Material m = *sph::eos::find_builtin_material(id);
+  m.tillotson.c_min_fraction = 0;
+  return m;
 }
 
 const sph::eos::Materials& mats() {
@@ -89,31 +118,75 @@ TEST(EosTillotson, PressureContinuousAcrossRegionBoundaries) {
   }
 }
 
-// c^2 = (dP/drho)_s against a central difference along the adiabat du/drho = P/rho^2 (each
-// side reached by one RK4 step), with the sound-speed floor off (c_min_fraction = 0).
-// Step h = 1e-4 rho: truncation ~ h^2 P''' ~ 1e-8 relative; tolerance 1e-6 relative.
+// Outside the hybrid region, c^2 = (dP/drho)_s against the adiabatic central difference of the
+// library's own P, with the sound-speed floor off (c_min_fraction = 0). Tolerance 1e-6 relative
+// (truncation ~1e-8).
 TEST(EosTillotson, SoundSpeedMatchesAdiabaticDerivative) {
   for (const auto& p : kPublished) {
-    sph::eos::Material m = *sph::eos::find_builtin_material(p.id);
-    m.tillotson.c_min_fraction = 0;
+    const sph::eos::Material m = without_sound_speed_floor(p.id);
     const std::vector<std::pair<double, double>> states = {
-        {1.3 * p.rho0, 0.5 * p.E_iv},  {2.0 * p.rho0, 3.0 * p.E_cv},
-        {0.95 * p.rho0, 0.3 * p.E_iv + 0.7 * p.E_cv}, {0.95 * p.rho0, 0.7 * p.E_iv + 0.3 * p.E_cv},
-        {0.5 * p.rho0, 2.0 * p.E_cv},  {0.05 * p.rho0, 10.0 * p.E_cv},
+        {1.3 * p.rho0, 0.5 * p.E_iv},
+        {2.0 * p.rho0, 3.0 * p.E_cv},
+        {0.5 * p.rho0, 2.0 * p.E_cv},
+        {0.05 * p.rho0, 10.0 * p.E_cv},
     };
     for (const auto& [rho, u] : states) {
       auto P = [&](double r, double uu) { return sph::eos::material_pressure(m, r, uu); };
-      auto step = [&](double h) {  // RK4 for du/drho = P/rho^2 from (rho, u) to rho + h
-        auto f = [&](double r, double uu) { return P(r, uu) / (r * r); };
-        const double k1 = f(rho, u), k2 = f(rho + h / 2, u + h / 2 * k1),
-                     k3 = f(rho + h / 2, u + h / 2 * k2), k4 = f(rho + h, u + h * k3);
-        return u + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-      };
-      const double h = 1e-4 * rho;
-      const double c2_num = (P(rho + h, step(h)) - P(rho - h, step(-h))) / (2 * h);
+      const double c2_num = adiabatic_c2(P, rho, u);
       const double c = sph::eos::evaluate_state(m, rho, u).c;
       EXPECT_NEAR(c * c, c2_num, 1e-6 * std::fabs(c2_num)) << p.id << " rho " << rho << " u " << u;
     }
+  }
+}
+
+// In the hybrid region c^2 is the blend in u of the two branches' adiabatic c^2 (SWIFT's
+// choice; tillotson.hpp says why not the derivative of the blended P). Each branch's c^2 comes
+// from the adiabatic difference of the test's own published formula; tolerance 1e-6 relative.
+TEST(EosTillotson, HybridSoundSpeedBlendsTheBranches) {
+  for (const auto& p : kPublished) {
+    const sph::eos::Material m = without_sound_speed_floor(p.id);
+    for (double f : {0.3, 0.7}) {
+      const double rho = 0.95 * p.rho0, u = p.E_iv + f * (p.E_cv - p.E_iv);
+      auto Pc = [&](double r, double uu) { return melosh_compressed(p, r, uu); };
+      auto Pe = [&](double r, double uu) { return melosh_expanded(p, r, uu); };
+      const double c2_ref = f * adiabatic_c2(Pe, rho, u) + (1 - f) * adiabatic_c2(Pc, rho, u);
+      ASSERT_GT(c2_ref, 0) << p.id;
+      const double c = sph::eos::evaluate_state(m, rho, u).c;
+      EXPECT_NEAR(c * c, c2_ref, 1e-6 * c2_ref) << p.id << " f " << f;
+    }
+  }
+}
+
+// With the blend, c is continuous at u = E_iv and u = E_cv (steps of 1e-9 relative either
+// side; jump below 1e-6 of c, where the derivative of the blended P jumped by O(1)).
+TEST(EosTillotson, SoundSpeedContinuousAcrossRegionBoundaries) {
+  const double e = 1e-9;
+  for (const auto& p : kPublished) {
+    const sph::eos::Material m = without_sound_speed_floor(p.id);
+    const double rho = 0.95 * p.rho0;
+    for (double E : {p.E_iv, p.E_cv}) {
+      const double c1 = sph::eos::evaluate_state(m, rho, E * (1 - e)).c;
+      const double c2 = sph::eos::evaluate_state(m, rho, E * (1 + e)).c;
+      EXPECT_NEAR(c1, c2, 1e-6 * c1) << p.id << " u " << E;
+    }
+  }
+}
+
+// Far-expanded debris in the hybrid region (the 1e6 giant impact's iron particle at
+// rho = 0.0665 kg/m^3 and u just below E_cv had c = 366 km/s). For eta <= 0.1, exp(-alpha nu^2)
+// <= e^-405 leaves P_e = a rho u, whose c^2 is a (1 + a) u; the compressed branch there is in
+// tension and floored. So c may not exceed the larger of the floor sqrt(A/rho0) and the vapour's
+// sqrt(a (1 + a) E_cv), for iron, granite and basalt, across E_iv..E_cv (1e-9 slack: rounding).
+TEST(EosTillotson, SoundSpeedBoundedInFarExpandedHybridStates) {
+  for (const auto& p : kPublished) {
+    if (p.B > p.A) continue;  // water and ice: their cold-expanded cut-off sets P_c = 0 there
+    const double bound2 = std::fmax(p.A / p.rho0, p.a * (1 + p.a) * p.E_cv);
+    for (double eta : {0.1, 1e-2, 1e-4, 8.5e-6, 1e-8})
+      for (double f : {1e-9, 0.01, 0.5, 0.99, 1.0 - 4e-6, 1.0 - 1e-9}) {
+        const double rho = eta * p.rho0, u = p.E_iv + f * (p.E_cv - p.E_iv);
+        const double c = mats().state(p.id, rho, u).c;
+        EXPECT_LE(c * c, bound2 * (1 + 1e-9)) << p.id << " eta " << eta << " f " << f;
+      }
   }
 }
 

@@ -6,10 +6,16 @@
 //   expanded   (rho <  rho0 and u >= E_cv):  P_e = a rho u + [b rho u/omega + A mu e^{-beta nu}]
 //                                                    e^{-alpha nu^2}
 //   hybrid     (rho <  rho0, E_iv < u < E_cv): P = [(u - E_iv) P_e + (E_cv - u) P_c]/(E_cv - E_iv)
-// The sound speed is c^2 = (dP/drho)_s = (dP/drho)_u + (P/rho^2)(dP/du)_rho (first law,
-// du = P/rho^2 drho at constant entropy), from the analytic partial derivatives of the branch in
-// use. In the hybrid region dP/du includes the (P_e - P_c)/(E_cv - E_iv) term of the
-// interpolation weight; interpolating c_c^2 and c_e^2 instead (SWIFT's tillotson.h) drops it.
+// The sound speed in each branch is c^2 = (dP/drho)_s = (dP/drho)_u + (P/rho^2)(dP/du)_rho
+// (first law, du = P/rho^2 drho at constant entropy), from the branch's analytic partials. In
+// the hybrid region c^2 is the same linear blend in u of the two branches' c^2 (as SWIFT's
+// tillotson.h does), not the derivative of the blended P: that derivative carries the weight's
+// term (P/rho^2)(P_e - P_c)/(E_cv - E_iv), and in far-expanded debris P_c -> B - A (-2.3e10 Pa
+// for iron), so at rho ~ 0.07 kg/m^3 it gave c ~ 370 km/s, 100 times the expanded-state value.
+// That stiffness is real only in a sliver of u below E_cv (where the blend climbs from the
+// floor to P_e, ~100 J/kg wide there), yet one such particle set the signal velocity of all its
+// neighbours and stalled the 1e6-particle giant impact's time step. The blend is continuous at
+// E_iv and E_cv, where the derivative jumped.
 //
 // Pressure floor, tension and low-density cut-off (see sph/eos/material_data.cpp for the values
 // and VALIDATION.md for WoMa / SWIFT / miluphcuda):
@@ -126,17 +132,34 @@ inline double tillotson_pressure(const TillotsonParams& p, double rho, double u)
   return std::fmax(tillotson_raw(p, rho, u).P, p.P_min);
 }
 
+namespace detail {
+// c^2 of one branch: (dP/drho)_u + (P/rho^2)(dP/du)_rho.
+inline double branch_sound_speed_sq(const TillotsonRaw& r, double rho) {
+  return r.dP_drho + r.P / (rho * rho) * r.dP_du;
+}
+}  // namespace detail
+
 /// Pressure and sound speed together (the hot path).
 inline void tillotson_state(const TillotsonParams& p, double rho, double u, double& P, double& c) {
-  const TillotsonRaw r = tillotson_raw(p, rho, u);
-  const double c2_floor = p.c_min_fraction * p.c_min_fraction * p.A / p.rho0;
-  if (r.P < p.P_min) {  // floored: P does not change with rho or u
-    P = p.P_min;
-    c = std::sqrt(c2_floor);
-    return;
+  double c2;
+  const TillotsonRegion region = tillotson_region(p, rho, u);
+  if (region == TillotsonRegion::hybrid) {
+    const TillotsonRaw pc = detail::tillotson_compressed(p, rho, u);
+    const TillotsonRaw pe = detail::tillotson_expanded(p, rho, u);
+    const double f = (u - p.E_iv) / (p.E_cv - p.E_iv);
+    P = f * pe.P + (1.0 - f) * pc.P;
+    c2 = f * detail::branch_sound_speed_sq(pe, rho) + (1.0 - f) * detail::branch_sound_speed_sq(pc, rho);
+  } else {
+    const TillotsonRaw r = region == TillotsonRegion::compressed ? detail::tillotson_compressed(p, rho, u)
+                                                                 : detail::tillotson_expanded(p, rho, u);
+    P = r.P;
+    c2 = detail::branch_sound_speed_sq(r, rho);
   }
-  P = r.P;
-  const double c2 = r.dP_drho + r.P / (rho * rho) * r.dP_du;
+  const double c2_floor = p.c_min_fraction * p.c_min_fraction * p.A / p.rho0;
+  if (P < p.P_min) {  // floored: P does not change with rho or u
+    P = p.P_min;
+    c2 = c2_floor;
+  }
   c = std::sqrt(std::fmax(c2, c2_floor));
 }
 
