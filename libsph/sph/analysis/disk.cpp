@@ -61,33 +61,6 @@ DiskComponent classify(const std::array<double, 3>& d, const std::array<double, 
   return q <= radius ? DiskComponent::planet : DiskComponent::disk;
 }
 
-// Angular momentum of `members` about the planet's centre, in its frame, and the moment of
-// inertia about the axis of that angular momentum through the centre.
-std::array<double, 3> angular_momentum_about(const Particles& p,
-                                             const std::vector<std::uint32_t>& members,
-                                             const Frame& f, double& inertia) {
-  const auto m = p.real(Field::mass);
-  const auto x = p.vec(Field::position);
-  const auto v = p.vec(Field::velocity);
-  std::array<double, 3> L{0, 0, 0};
-  for (std::uint32_t i : members) {
-    const double d[3] = {x.x[i] - f.R[0], x.y[i] - f.R[1], x.z[i] - f.R[2]};
-    const double u[3] = {v.x[i] - f.V[0], v.y[i] - f.V[1], v.z[i] - f.V[2]};
-    L[0] += m[i] * (d[1] * u[2] - d[2] * u[1]);
-    L[1] += m[i] * (d[2] * u[0] - d[0] * u[2]);
-    L[2] += m[i] * (d[0] * u[1] - d[1] * u[0]);
-  }
-  const double Lmag = std::sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]);
-  inertia = 0;
-  if (Lmag > 0)
-    for (std::uint32_t i : members) {
-      const double d[3] = {x.x[i] - f.R[0], x.y[i] - f.R[1], x.z[i] - f.R[2]};
-      const double dn = (d[0] * L[0] + d[1] * L[1] + d[2] * L[2]) / Lmag;
-      inertia += m[i] * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - dn * dn);
-    }
-  return L;
-}
-
 }  // namespace
 
 DiskResult find_disk(const Particles& p, const DiskOptions& opt) {
@@ -223,14 +196,9 @@ DiskResult find_disk(const Particles& p, const DiskOptions& opt) {
     *out[c] = summarise_group(p, members[c]);
     out[c]->id = c;
     out[c]->mass_fraction = res.total_mass > 0 ? out[c]->mass / res.total_mass : 0.0;
-    double inertia = 0;
-    out[c]->angular_momentum = angular_momentum_about(p, members[c], f, inertia);
-    if (c == 0) {  // the planet's spin period 2 pi I / |L| (group_summary.hpp)
-      const auto& L = *out[c]->angular_momentum;
-      const double Lmag = std::sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]);
-      out[c]->spin_period = Lmag > 0 ? 2 * constants::pi * inertia / Lmag
-                                     : std::numeric_limits<double>::infinity();
-    }
+    const Spin sp = spin_about(p, members[c], f.R, f.V);
+    out[c]->angular_momentum = sp.angular_momentum;
+    if (c == 0) out[c]->spin_period = sp.period;
   }
   res.planet_radius = f.radius;
   for (std::uint32_t i : members[0]) {

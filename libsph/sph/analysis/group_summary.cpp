@@ -20,6 +20,36 @@ std::string format_number(double v) {
 }
 std::string format_json_number(double v) { return std::isfinite(v) ? format_number(v) : "null"; }
 
+Spin spin_about(const Particles& particles, std::span<const std::uint32_t> members,
+                const std::array<double, 3>& centre, const std::array<double, 3>& velocity) {
+  // I about the unit axis n of L: sum m |d - (d.n) n|^2.
+  const auto m = particles.real(Field::mass);
+  const auto x = particles.vec(Field::position);
+  const auto v = particles.vec(Field::velocity);
+  Spin s;
+  auto& L = s.angular_momentum;
+  for (std::uint32_t i : members) {
+    const double d[3] = {x.x[i] - centre[0], x.y[i] - centre[1], x.z[i] - centre[2]};
+    const double u[3] = {v.x[i] - velocity[0], v.y[i] - velocity[1], v.z[i] - velocity[2]};
+    L[0] += m[i] * (d[1] * u[2] - d[2] * u[1]);
+    L[1] += m[i] * (d[2] * u[0] - d[0] * u[2]);
+    L[2] += m[i] * (d[0] * u[1] - d[1] * u[0]);
+  }
+  const double Lmag = std::sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]);
+  s.period = std::numeric_limits<double>::infinity();
+  if (Lmag > 0) {
+    const double n[3] = {L[0] / Lmag, L[1] / Lmag, L[2] / Lmag};
+    double I = 0;
+    for (std::uint32_t i : members) {
+      const double d[3] = {x.x[i] - centre[0], x.y[i] - centre[1], x.z[i] - centre[2]};
+      const double dn = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
+      I += m[i] * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - dn * dn);
+    }
+    s.period = 2 * constants::pi * I / Lmag;
+  }
+  return s;
+}
+
 GroupSummary summarise_group(const Particles& particles, std::span<const std::uint32_t> members,
                              bool spin) {
   GroupSummary g;
@@ -43,31 +73,9 @@ GroupSummary summarise_group(const Particles& particles, std::span<const std::ui
       g.velocity[static_cast<std::size_t>(c)] = mv[c] / g.mass;
     }
   if (spin && has_v) {
-    // L = sum m (r - R) x (v - V); I about the unit axis n of L: sum m |d - (d.n) n|^2.
-    const auto v = particles.vec(Field::velocity);
-    std::array<double, 3> L{0, 0, 0};
-    for (std::uint32_t i : members) {
-      const double d[3] = {x.x[i] - g.com[0], x.y[i] - g.com[1], x.z[i] - g.com[2]};
-      const double u[3] = {v.x[i] - g.velocity[0], v.y[i] - g.velocity[1],
-                           v.z[i] - g.velocity[2]};
-      L[0] += m[i] * (d[1] * u[2] - d[2] * u[1]);
-      L[1] += m[i] * (d[2] * u[0] - d[0] * u[2]);
-      L[2] += m[i] * (d[0] * u[1] - d[1] * u[0]);
-    }
-    const double Lmag = std::sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]);
-    double period = std::numeric_limits<double>::infinity();
-    if (Lmag > 0) {
-      const double n[3] = {L[0] / Lmag, L[1] / Lmag, L[2] / Lmag};
-      double I = 0;
-      for (std::uint32_t i : members) {
-        const double d[3] = {x.x[i] - g.com[0], x.y[i] - g.com[1], x.z[i] - g.com[2]};
-        const double dn = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
-        I += m[i] * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - dn * dn);
-      }
-      period = 2 * constants::pi * I / Lmag;
-    }
-    g.angular_momentum = L;
-    g.spin_period = period;
+    const Spin sp = spin_about(particles, members, g.com, g.velocity);
+    g.angular_momentum = sp.angular_momentum;
+    g.spin_period = sp.period;
   }
   return g;
 }

@@ -30,8 +30,19 @@ struct GroupSummary {
   std::optional<double> spin_period;
 };
 
+/// Angular momentum L = sum m (r - R) x (v - V) of `members` about the point R moving with V,
+/// and the spin period 2 pi I / |L|, I the moment of inertia about the axis of L through R
+/// (infinite if L = 0).
+struct Spin {
+  std::array<double, 3> angular_momentum{0, 0, 0};
+  double period = 0.0;
+};
+Spin spin_about(const Particles& particles, std::span<const std::uint32_t> members,
+                const std::array<double, 3>& centre, const std::array<double, 3>& velocity);
+
 /// Mass, centre of mass, mass-weighted velocity and mass per material of `members`;
-/// with `spin`, also the angular momentum and spin period. mass_fraction is left 0.
+/// with `spin`, also the angular momentum and spin period about the centre of mass
+/// (spin_about). mass_fraction is left 0.
 GroupSummary summarise_group(const Particles& particles, std::span<const std::uint32_t> members,
                              bool spin = false);
 
