@@ -49,7 +49,7 @@ struct TillotsonParams {
   double c_min_fraction = 1.0;  ///< c^2 >= c_min_fraction^2 A / rho0
 };
 
-/// Tillotson pressure before the floor, with its partial derivatives.
+/// One branch's pressure before the floor, with its partial derivatives.
 struct TillotsonRaw {
   double P;
   double dP_drho;  ///< at constant u
@@ -109,29 +109,6 @@ inline TillotsonRaw tillotson_expanded(const TillotsonParams& p, double rho, dou
 }
 }  // namespace detail
 
-/// Unfloored Tillotson pressure and partials in the region that (rho, u) falls in.
-inline TillotsonRaw tillotson_raw(const TillotsonParams& p, double rho, double u) {
-  switch (tillotson_region(p, rho, u)) {
-    case TillotsonRegion::compressed:
-      return detail::tillotson_compressed(p, rho, u);
-    case TillotsonRegion::expanded:
-      return detail::tillotson_expanded(p, rho, u);
-    case TillotsonRegion::hybrid:
-      break;
-  }
-  const TillotsonRaw c = detail::tillotson_compressed(p, rho, u);
-  const TillotsonRaw e = detail::tillotson_expanded(p, rho, u);
-  const double dE = p.E_cv - p.E_iv;
-  const double f = (u - p.E_iv) / dE;
-  return {f * e.P + (1.0 - f) * c.P, f * e.dP_drho + (1.0 - f) * c.dP_drho,
-          f * e.dP_du + (1.0 - f) * c.dP_du + (e.P - c.P) / dE};
-}
-
-/// Floored pressure (Pa).
-inline double tillotson_pressure(const TillotsonParams& p, double rho, double u) {
-  return std::fmax(tillotson_raw(p, rho, u).P, p.P_min);
-}
-
 namespace detail {
 // c^2 of one branch: (dP/drho)_u + (P/rho^2)(dP/du)_rho.
 inline double branch_sound_speed_sq(const TillotsonRaw& r, double rho) {
@@ -139,28 +116,43 @@ inline double branch_sound_speed_sq(const TillotsonRaw& r, double rho) {
 }
 }  // namespace detail
 
-/// Pressure and sound speed together (the hot path).
-inline void tillotson_state(const TillotsonParams& p, double rho, double u, double& P, double& c) {
+/// Tillotson pressure and c^2 before the floors, in the region that (rho, u) falls in; in the
+/// hybrid region both are the u-blend of the two branches (see the header comment).
+struct TillotsonUnfloored {
+  double P;
   double c2;
+};
+
+inline TillotsonUnfloored tillotson_unfloored(const TillotsonParams& p, double rho, double u) {
   const TillotsonRegion region = tillotson_region(p, rho, u);
   if (region == TillotsonRegion::hybrid) {
     const TillotsonRaw pc = detail::tillotson_compressed(p, rho, u);
     const TillotsonRaw pe = detail::tillotson_expanded(p, rho, u);
     const double f = (u - p.E_iv) / (p.E_cv - p.E_iv);
-    P = f * pe.P + (1.0 - f) * pc.P;
-    c2 = f * detail::branch_sound_speed_sq(pe, rho) + (1.0 - f) * detail::branch_sound_speed_sq(pc, rho);
-  } else {
-    const TillotsonRaw r = region == TillotsonRegion::compressed ? detail::tillotson_compressed(p, rho, u)
-                                                                 : detail::tillotson_expanded(p, rho, u);
-    P = r.P;
-    c2 = detail::branch_sound_speed_sq(r, rho);
+    return {f * pe.P + (1.0 - f) * pc.P,
+            f * detail::branch_sound_speed_sq(pe, rho) + (1.0 - f) * detail::branch_sound_speed_sq(pc, rho)};
   }
+  const TillotsonRaw r = region == TillotsonRegion::compressed ? detail::tillotson_compressed(p, rho, u)
+                                                               : detail::tillotson_expanded(p, rho, u);
+  return {r.P, detail::branch_sound_speed_sq(r, rho)};
+}
+
+/// Floored pressure (Pa).
+inline double tillotson_pressure(const TillotsonParams& p, double rho, double u) {
+  return std::fmax(tillotson_unfloored(p, rho, u).P, p.P_min);
+}
+
+/// Pressure and sound speed together (the hot path).
+inline void tillotson_state(const TillotsonParams& p, double rho, double u, double& P, double& c) {
+  const TillotsonUnfloored r = tillotson_unfloored(p, rho, u);
   const double c2_floor = p.c_min_fraction * p.c_min_fraction * p.A / p.rho0;
-  if (P < p.P_min) {  // floored: P does not change with rho or u
+  if (r.P < p.P_min) {  // floored: P does not change with rho or u
     P = p.P_min;
-    c2 = c2_floor;
+    c = std::sqrt(c2_floor);
+    return;
   }
-  c = std::sqrt(std::fmax(c2, c2_floor));
+  P = r.P;
+  c = std::sqrt(std::fmax(r.c2, c2_floor));
 }
 
 }  // namespace sph::eos
