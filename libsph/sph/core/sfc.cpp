@@ -67,7 +67,10 @@ std::vector<std::uint64_t> morton_keys(ConstVec3Span position, const BoundingBox
 }
 
 std::vector<std::size_t> morton_order(ConstVec3Span position) {
-  const auto keys = morton_keys(position, bounding_box(position));
+  return morton_order(morton_keys(position, bounding_box(position)));
+}
+
+std::vector<std::size_t> morton_order(const std::vector<std::uint64_t>& keys) {
   std::vector<std::size_t> order(keys.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   // Particles are re-sorted every step and have barely moved: often already in order.
@@ -80,11 +83,18 @@ std::vector<std::size_t> morton_order(ConstVec3Span position) {
   return order;
 }
 
-std::vector<std::size_t> sort_by_morton(Particles& particles) {
-  auto order = morton_order(std::as_const(particles).vec(Field::position));
+std::vector<std::size_t> sort_by_morton(Particles& particles,
+                                        std::vector<std::uint64_t>* sorted_keys) {
+  const ConstVec3Span x = std::as_const(particles).vec(Field::position);
+  std::vector<std::uint64_t> keys = morton_keys(x, bounding_box(x));
+  auto order = morton_order(keys);
   bool identity = true;
   for (std::size_t i = 0; i < order.size() && identity; ++i) identity = order[i] == i;
   if (!identity) particles.permute(order);
+  if (sorted_keys) {
+    sorted_keys->resize(keys.size());
+    for (std::size_t i = 0; i < order.size(); ++i) (*sorted_keys)[i] = keys[order[i]];
+  }
   return order;
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -34,8 +35,7 @@ namespace sph::gravity {
 namespace {
 
 double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 template <SofteningKind S>
@@ -142,7 +142,7 @@ inline void sum_near(const Sinks& p, std::uint32_t i, const double* __restrict s
     cWi = C::norm * kernels::detail::ipow<4>(iHwi);
     zoi = p.zo[i];
   }
-SPH_GRAVITY_SIMD_NEAR
+  SPH_GRAVITY_SIMD_NEAR
   for (std::size_t k = 0; k < n; ++k) {
     const double dx = xi - sx[k], dy = yi - sy[k], dz = zi - sz[k];
     const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -178,12 +178,12 @@ SPH_GRAVITY_SIMD_NEAR
 }
 
 // Newtonian sum over point sources (without G); the sink is never among them.
-inline void sum_far(double xi, double yi, double zi, const PointSources& s, double& ax,
-                    double& ay, double& az, double& phi) {
+inline void sum_far(double xi, double yi, double zi, const PointSources& s, double& ax, double& ay,
+                    double& az, double& phi) {
   const std::size_t n = s.size();
   const double *sx = s.x.data(), *sy = s.y.data(), *sz = s.z.data(), *sm = s.m.data();
   double bx = 0, by = 0, bz = 0, bp = 0;
-SPH_GRAVITY_SIMD
+  SPH_GRAVITY_SIMD
   for (std::size_t k = 0; k < n; ++k) {
     const double dx = xi - sx[k], dy = yi - sy[k], dz = zi - sz[k];
     const double ir = 1.0 / std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -214,8 +214,8 @@ struct NearScratch {
 // (one vectorised pass, which also marks the others), the rest (about the kernel's neighbour
 // number, a fraction of the list) are compacted into w.inside for the softened sum. The sink
 // itself always goes to the softened sum, which masks it.
-inline std::size_t split_near(const Sinks& p, std::uint32_t i, const Sources& src,
-                              NearScratch& w, double& ax, double& ay, double& az, double& phi) {
+inline std::size_t split_near(const Sinks& p, std::uint32_t i, const Sources& src, NearScratch& w,
+                              double& ax, double& ay, double& az, double& phi) {
   const std::size_t n = src.size();
   w.reserve(n);
   const double xi = p.x[i], yi = p.y[i], zi = p.z[i], Ri = p.R[i];
@@ -224,7 +224,7 @@ inline std::size_t split_near(const Sinks& p, std::uint32_t i, const Sources& sr
   const std::uint32_t* sid = src.id.data();
   double* __restrict v = w.v.data();
   double bx = 0, by = 0, bz = 0, bp = 0;
-SPH_GRAVITY_SIMD
+  SPH_GRAVITY_SIMD
   for (std::size_t k = 0; k < n; ++k) {
     const double dx = xi - sx[k], dy = yi - sy[k], dz = zi - sz[k];
     const double r2 = dx * dx + dy * dy + dz * dz;
@@ -250,7 +250,7 @@ inline double sum_dphi_dH(double xi, double yi, double zi, double Hi, std::uint3
                           const double* __restrict sz, const double* __restrict sm,
                           const std::uint32_t* __restrict sid, std::size_t n) {
   double sum = 0;
-SPH_GRAVITY_SIMD_SUM
+  SPH_GRAVITY_SIMD_SUM
   for (std::size_t k = 0; k < n; ++k) {
     const double dx = xi - sx[k], dy = yi - sy[k], dz = zi - sz[k];
     const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -284,7 +284,7 @@ inline void sum_multipoles(double xi, double yi, double zi, const Multipoles& mp
   const double *qxx = mp.qxx.data(), *qxy = mp.qxy.data(), *qxz = mp.qxz.data(),
                *qyy = mp.qyy.data(), *qyz = mp.qyz.data(), *qzz = mp.qzz.data();
   double bx = 0, by = 0, bz = 0, bp = 0;
-SPH_GRAVITY_SIMD
+  SPH_GRAVITY_SIMD
   for (std::size_t k = 0; k < n; ++k) {
     const double dx = xi - cx[k], dy = yi - cy[k], dz = zi - cz[k];
     const double r2 = dx * dx + dy * dy + dz * dz;
@@ -376,8 +376,8 @@ Moments node_moments(const tree::Octree& t, ConstVec3Span x, std::span<const dou
 }
 
 void check_sizes(std::size_t n, std::span<const double> mass, std::span<const double> h,
-                 const GravityConfig& cfg, Vec3Span acc, std::span<double> pot,
-                 ConstVec3Span prev, const GradHTerms& gh) {
+                 const GravityConfig& cfg, Vec3Span acc, std::span<double> pot, ConstVec3Span prev,
+                 const GradHTerms& gh) {
   auto bad = [](const std::string& what, std::size_t got, std::size_t n_) {
     throw InputError("gravity", what + ": " + std::to_string(got) + " values for " +
                                     std::to_string(n_) + " particles");
@@ -390,11 +390,11 @@ void check_sizes(std::size_t n, std::span<const double> mass, std::span<const do
   if (!prev.x.empty() && (prev.x.size() != n || prev.y.size() != n || prev.z.size() != n))
     bad("previous acceleration", prev.x.size(), n);
   if (cfg.mode == GravityMode::tree && !(cfg.theta > 0))
-    throw InputError("gravity", "opening angle theta = " + std::to_string(cfg.theta) +
-                                    " must be positive");
+    throw InputError("gravity",
+                     "opening angle theta = " + std::to_string(cfg.theta) + " must be positive");
   if (cfg.softening == SofteningKind::fixed && !(cfg.epsilon >= 0))
-    throw InputError("gravity", "softening epsilon = " + std::to_string(cfg.epsilon) +
-                                    " must be non-negative");
+    throw InputError(
+        "gravity", "softening epsilon = " + std::to_string(cfg.epsilon) + " must be non-negative");
   if (!(cfg.relative_alpha >= 0))
     throw InputError("gravity", "relative opening criterion alpha = " +
                                     std::to_string(cfg.relative_alpha) + " must be >= 0");
@@ -418,9 +418,10 @@ struct Inputs {
   std::span<const double> Hw, zo;   // grad-h: density kernel supports; zeta/Omega (filled here)
   std::span<const double> reach;    // max(H, Hw): what the tree's separation must clear
   const GradHTerms* gh;
+  tree::Octree* shared_tree;  // the step's tree over x, or null: build one here
   Sinks sinks() const {
-    return Sinks{x.x.data(), x.y.data(), x.z.data(), mass.data(),
-                 H.data(),   reach.data(), Hw.data(), zo.data()};
+    return Sinks{x.x.data(), x.y.data(),   x.z.data(), mass.data(),
+                 H.data(),   reach.data(), Hw.data(),  zo.data()};
   }
 };
 
@@ -439,8 +440,8 @@ GravityResult direct(const Inputs& in, std::span<double> zo_out, double G, Vec3S
 #pragma omp parallel for schedule(dynamic, 64)
     for (std::int64_t ii = 0; ii < sn; ++ii) {
       const auto i = static_cast<std::uint32_t>(ii);
-      const double s = sum_dphi_dH<S>(x.x[i], x.y[i], x.z[i], in.H[i], i, x.x.data(),
-                                      x.y.data(), x.z.data(), in.mass.data(), ids.data(), n);
+      const double s = sum_dphi_dH<S>(x.x[i], x.y[i], x.z[i], in.H[i], i, x.x.data(), x.y.data(),
+                                      x.z.data(), in.mass.data(), ids.data(), n);
       zo_out[i] = zeta_over_omega(in.H[i], s, in.gh->density[i], in.gh->omega[i]);
     }
     res.seconds_grad_h = now() - t0;
@@ -549,8 +550,12 @@ GravityResult tree_gravity(const Inputs& in, std::span<double> zo_out, const Gra
   const std::size_t n = x.x.size();
   if (n == 0) return res;
   double t0 = now();
-  tree::Octree t;
-  t.build(x, in.reach, 1.0, cfg.leaf_size);
+  tree::Octree own;
+  tree::Octree& t = in.shared_tree ? *in.shared_tree : own;
+  if (in.shared_tree)  // the same topology and boxes a build would give: only H changes
+    t.update_radius(in.reach, 1.0);
+  else
+    t.build(x, in.reach, 1.0, cfg.leaf_size);
   const Moments mo = node_moments(t, x, mass);
   const std::vector<tree::Node> groups = tree::split_mixed_groups(
       tree::group_nodes(t, cfg.group_size), x, in.reach, 1.0, cfg.group_split_ratio);
@@ -638,8 +643,8 @@ GravityResult tree_gravity(const Inputs& in, std::span<double> zo_out, const Gra
         const Sources& in_ = near.inside;
         near.inside.gather(src, near.idx.data(), m_in, with_grad_h<C>);
         sum_near<S, P, C>(p, i, in_.x.data(), in_.y.data(), in_.z.data(), in_.m.data(),
-                          in_.H.data(), in_.Hw.data(), in_.zo.data(), in_.id.data(), m_in, ax,
-                          ay, az, phi);
+                          in_.H.data(), in_.Hw.data(), in_.zo.data(), in_.id.data(), m_in, ax, ay,
+                          az, phi);
         n_soft += m_in;
         sum_far(x.x[i], x.y[i], x.z[i], far, ax, ay, az, phi);
         sum_multipoles(x.x[i], x.y[i], x.z[i], mp, ax, ay, az, phi);
@@ -676,7 +681,7 @@ GravityResult dispatch_pair(const Inputs& in, std::span<double> zo, const Gravit
   if (in.gh) {  // grad-h terms: average pairs (checked), the density loop's kernel
     return kernels::with_kernel<3>(in.gh->kernel, [&](auto kernel) {
       return dispatch_mode<S, PairSoftening::average, decltype(kernel)>(in, zo, cfg, acc, pot,
-                                                                       prev);
+                                                                        prev);
     });
   }
   // Fixed softening: every H is the same, so all pair forms agree; max evaluates once.
@@ -689,9 +694,12 @@ GravityResult dispatch_pair(const Inputs& in, std::span<double> zo, const Gravit
 
 double support_of(const GravityConfig& cfg, double h) {
   switch (cfg.softening) {
-    case SofteningKind::fixed: return 3.0 * cfg.epsilon;
-    case SofteningKind::cubic_spline: return gamma_cubic_spline * h;
-    case SofteningKind::wendland_c2: return gamma_wendland_c2 * h;
+    case SofteningKind::fixed:
+      return 3.0 * cfg.epsilon;
+    case SofteningKind::cubic_spline:
+      return gamma_cubic_spline * h;
+    case SofteningKind::wendland_c2:
+      return gamma_wendland_c2 * h;
   }
   return 0.0;
 }
@@ -701,9 +709,14 @@ double support_of(const GravityConfig& cfg, double h) {
 GravityResult compute_gravity(ConstVec3Span position, std::span<const double> mass,
                               std::span<const double> h, const GravityConfig& config,
                               Vec3Span acc_out, std::span<double> potential_out,
-                              ConstVec3Span previous_acc, const GradHTerms& grad_h) {
+                              ConstVec3Span previous_acc, const GradHTerms& grad_h,
+                              tree::Octree* tree) {
   const std::size_t n = position.x.size();
   check_sizes(n, mass, h, config, acc_out, potential_out, previous_acc, grad_h);
+  if (tree && (tree->particle_count() != n || tree->leaf_size() != config.leaf_size))
+    throw std::logic_error("gravity: the shared tree does not match the particles (" +
+                           std::to_string(tree->particle_count()) + " particles, leaves of " +
+                           std::to_string(tree->leaf_size()) + ")");
   // With fixed softening phi does not depend on h: the grad-h terms vanish.
   const bool gh = grad_h.active() && config.softening != SofteningKind::fixed;
   // Softening supports H_i, one array so that the inner loops read them contiguously; with the
@@ -721,8 +734,9 @@ GravityResult compute_gravity(ConstVec3Span position, std::span<const double> ma
       reach[i] = std::max(Hs[i], Hw[i]);
     }
   }
-  Inputs in{position, mass, Hs, Hw, zo, gh ? std::span<const double>(reach) : Hs,
-            gh ? &grad_h : nullptr};
+  Inputs in{
+      position, mass, Hs, Hw, zo, gh ? std::span<const double>(reach) : Hs, gh ? &grad_h : nullptr,
+      tree};
   if (config.softening == SofteningKind::cubic_spline)
     return dispatch_pair<SofteningKind::cubic_spline>(in, zo, config, acc_out, potential_out,
                                                       previous_acc);
@@ -732,15 +746,18 @@ GravityResult compute_gravity(ConstVec3Span position, std::span<const double> ma
 
 double plummer_equivalent_softening(const GravityConfig& config, double h) {
   switch (config.softening) {
-    case SofteningKind::fixed: return config.epsilon;
-    case SofteningKind::cubic_spline: return support_of(config, h) / 2.8;
-    case SofteningKind::wendland_c2: return support_of(config, h) / 3.0;
+    case SofteningKind::fixed:
+      return config.epsilon;
+    case SofteningKind::cubic_spline:
+      return support_of(config, h) / 2.8;
+    case SofteningKind::wendland_c2:
+      return support_of(config, h) / 3.0;
   }
   return 0.0;
 }
 
-double gravity_time_step(ConstVec3Span acc, std::span<const double> h,
-                         const GravityConfig& config, double eta) {
+double gravity_time_step(ConstVec3Span acc, std::span<const double> h, const GravityConfig& config,
+                         double eta) {
   const std::size_t n = acc.x.size();
   if (config.softening != SofteningKind::fixed && h.size() != n)
     throw InputError("gravity time step", "smoothing_length: " + std::to_string(h.size()) +

@@ -103,19 +103,19 @@ struct GradHTerms {
   std::span<const double> omega;    ///< Omega_i (Field::grad_h)
   std::span<const double> density;  ///< rho_i (Field::density), kg/m^d
   kernels::KernelType kernel = kernels::KernelType::wendland_c2;  ///< the density loop's
-  int dimension = 3;                ///< of the density loop (h = eta (m/rho)^(1/d)); 3 only
+  int dimension = 3;  ///< of the density loop (h = eta (m/rho)^(1/d)); 3 only
   bool active() const { return !omega.empty(); }
 };
 
 struct GravityResult {
-  double potential_energy = 0;              ///< J, 1/2 sum m_i Phi_i
-  std::uint64_t particle_interactions = 0;  ///< sink-source pairs summed directly (near + far)
-  std::uint64_t near_interactions = 0;      ///< of which from leaves within the supports
-  std::uint64_t softened_interactions = 0;  ///< of which within max(R_i, R_j) (all for direct)
-  std::uint64_t multipole_interactions = 0; ///< sink-node pairs
-  double seconds_tree = 0;                  ///< build and moments
-  double seconds_grad_h = 0;                ///< the zeta pass of the grad-h terms
-  double seconds_walk = 0;                  ///< walk and sums (or direct sums)
+  double potential_energy = 0;               ///< J, 1/2 sum m_i Phi_i
+  std::uint64_t particle_interactions = 0;   ///< sink-source pairs summed directly (near + far)
+  std::uint64_t near_interactions = 0;       ///< of which from leaves within the supports
+  std::uint64_t softened_interactions = 0;   ///< of which within max(R_i, R_j) (all for direct)
+  std::uint64_t multipole_interactions = 0;  ///< sink-node pairs
+  double seconds_tree = 0;                   ///< build and moments
+  double seconds_grad_h = 0;                 ///< the zeta pass of the grad-h terms
+  double seconds_walk = 0;                   ///< walk and sums (or direct sums)
 };
 
 /// Gravitational acceleration (m/s^2) and specific potential (J/kg) of every particle.
@@ -125,11 +125,14 @@ struct GravityResult {
 /// For the tree mode, positions should be in Morton order (sph::sort_by_morton) for speed;
 /// results do not depend on the order beyond round-off. `grad_h` (optional) adds the grad-h
 /// softening terms; it needs kernel softening with PairSoftening::average, dimension 3, and
-/// h, Omega and rho of the density loop (InputError otherwise).
+/// h, Omega and rho of the density loop (InputError otherwise). `tree` (optional): the step's
+/// octree, built over `position` with config.leaf_size; the tree mode then refreshes its
+/// radii instead of building one (the same nodes, so the same result bit for bit).
 GravityResult compute_gravity(ConstVec3Span position, std::span<const double> mass,
                               std::span<const double> h, const GravityConfig& config,
                               Vec3Span acc_out, std::span<double> potential_out,
-                              ConstVec3Span previous_acc = {}, const GradHTerms& grad_h = {});
+                              ConstVec3Span previous_acc = {}, const GradHTerms& grad_h = {},
+                              tree::Octree* tree = nullptr);
 
 /// Plummer-equivalent softening length of particle i's softening (same central potential
 /// -G m / epsilon): epsilon = H/3 for Wendland C2, H/2.8 for the cubic spline (central

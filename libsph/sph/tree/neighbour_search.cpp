@@ -18,7 +18,9 @@ namespace {
 // candidates; exactness of the physics' own test is untouched.
 constexpr double margin = 1.0 + 1e-12;
 
-const char* axis_name(int c) { return c == 0 ? "x" : (c == 1 ? "y" : "z"); }
+const char* axis_name(int c) {
+  return c == 0 ? "x" : (c == 1 ? "y" : "z");
+}
 
 }  // namespace
 
@@ -29,9 +31,17 @@ void NeighbourSearch::build(ConstVec3Span position, std::span<const double> h,
   factor_ = support_factor;
   if (h.size() != position.x.size())
     throw InputError("neighbour search", "smoothing lengths: " + std::to_string(h.size()) +
-                                             " values for " +
-                                             std::to_string(position.x.size()) + " particles");
-  tree_.build(position, h, support_factor, leaf_size_);
+                                             " values for " + std::to_string(position.x.size()) +
+                                             " particles");
+  if (shared_) {
+    if (shared_->particle_count() != position.x.size())
+      throw std::logic_error("neighbour search: the shared tree holds " +
+                             std::to_string(shared_->particle_count()) + " particles, not " +
+                             std::to_string(position.x.size()));
+    shared_->update_radius(h, support_factor);
+  } else {
+    own_tree_.build(position, h, support_factor, leaf_size_);
+  }
   make_groups();
   check_periodic();
 }
@@ -41,7 +51,7 @@ void NeighbourSearch::refit(ConstVec3Span position, std::span<const double> h,
   pos_ = position;
   h_ = h;
   factor_ = support_factor;
-  tree_.refit(position, h, support_factor);
+  mutable_tree().refit(position, h, support_factor);
   make_groups();
   check_periodic();
 }
@@ -49,7 +59,7 @@ void NeighbourSearch::refit(ConstVec3Span position, std::span<const double> h,
 void NeighbourSearch::update_support(std::span<const double> h, double support_factor) {
   h_ = h;
   factor_ = support_factor;
-  tree_.update_radius(h, support_factor);
+  mutable_tree().update_radius(h, support_factor);
   refresh_group_radius(groups_, h, support_factor);
   check_periodic();
 }
@@ -57,17 +67,17 @@ void NeighbourSearch::update_support(std::span<const double> h, double support_f
 void NeighbourSearch::make_groups() {
   if (group_size_ == 0) {
     groups_.clear();
-    for (const auto l : tree_.leaves()) groups_.push_back(tree_.nodes()[l]);
+    for (const auto l : tree().leaves()) groups_.push_back(tree().nodes()[l]);
   } else {
-    groups_ = group_nodes(tree_, group_size_);
+    groups_ = group_nodes(tree(), group_size_);
   }
   groups_ = split_mixed_groups(std::move(groups_), pos_, h_, factor_, split_ratio_);
 }
 
 void NeighbourSearch::check_periodic() const {
-  if (!boundary_.any_periodic() || tree_.nodes().empty()) return;
+  if (!boundary_.any_periodic() || tree().nodes().empty()) return;
   const std::size_t n = pos_.x.size();
-  const Node& root = tree_.nodes().front();
+  const Node& root = tree().nodes().front();
   for (int c = 0; c < 3; ++c) {
     if (!boundary_.periodic[c]) continue;
     const double lo = boundary_.lo[c], L = boundary_.length[c];
@@ -101,12 +111,11 @@ void NeighbourSearch::check_periodic() const {
   }
 }
 
-void NeighbourSearch::candidates(std::size_t g, NeighbourMode mode,
-                                 std::vector<std::uint32_t>& out,
+void NeighbourSearch::candidates(std::size_t g, NeighbourMode mode, std::vector<std::uint32_t>& out,
                                  std::vector<std::uint32_t>& stack) const {
   out.clear();
   stack.clear();
-  const auto& nodes = tree_.nodes();
+  const auto& nodes = tree().nodes();
   const Node& grp = groups_[g];
   const double hg = grp.h_max * margin;
   const bool gather = mode == NeighbourMode::gather;
@@ -172,7 +181,7 @@ void NeighbourSearch::candidates(std::size_t g, NeighbourMode mode,
 std::vector<std::uint32_t> NeighbourSearch::neighbours_of(std::array<double, 3> point,
                                                           double radius) const {
   std::vector<std::uint32_t> out;
-  const auto& nodes = tree_.nodes();
+  const auto& nodes = tree().nodes();
   if (nodes.empty()) return out;
   const Boundary& b = boundary_;
   const double r2 = radius * radius;

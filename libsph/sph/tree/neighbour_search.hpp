@@ -35,8 +35,7 @@ class NeighbourSearch {
   /// consecutive Morton chunks; 0 makes every leaf a group. `split_ratio`: a group whose
   /// largest H exceeds this times its smallest is split (tree::split_mixed_groups); 0: never.
   explicit NeighbourSearch(Boundary boundary = Boundary::open(), std::uint32_t leaf_size = 16,
-                           std::uint32_t group_size = 32,
-                           double split_ratio = default_split_ratio)
+                           std::uint32_t group_size = 32, double split_ratio = default_split_ratio)
       : boundary_(boundary),
         leaf_size_(leaf_size),
         group_size_(group_size),
@@ -47,6 +46,11 @@ class NeighbourSearch {
   /// valid and unchanged (or be re-announced with refit/update_support) while walking.
   /// Throws InputError if a periodic axis has a particle outside the box or H >= L/2.
   void build(ConstVec3Span position, std::span<const double> h, double support_factor = 1.0);
+  /// Walk `tree` instead of a tree of its own: the caller builds it over the positions it
+  /// then passes to build(), with this search's leaf size, and build() only refreshes its
+  /// support radii (the step recipe shares one tree between the SPH loops and gravity).
+  /// nullptr: build a tree of its own again.
+  void share_tree(Octree* tree) { shared_ = tree; }
   /// Positions moved (and maybe h changed) but particles were not re-sorted: keep the
   /// topology, refit boxes. Exact; cheaper than build().
   void refit(ConstVec3Span position, std::span<const double> h, double support_factor = 1.0);
@@ -71,7 +75,8 @@ class NeighbourSearch {
   std::size_t group_count() const { return groups_.size(); }
   /// Group g: particle range and tight box (the h_max field holds the largest H).
   const Node& group(std::size_t g) const { return groups_[g]; }
-  const Octree& tree() const { return tree_; }
+  const Octree& tree() const { return shared_ ? *shared_ : own_tree_; }
+  std::uint32_t leaf_size() const { return leaf_size_; }
   const Boundary& boundary() const { return boundary_; }
   double support(std::size_t i) const { return factor_ * h_[i]; }
 
@@ -85,7 +90,9 @@ class NeighbourSearch {
   std::uint32_t group_size_;
   double split_ratio_;
   std::vector<Node> groups_;
-  Octree tree_;
+  Octree& mutable_tree() { return shared_ ? *shared_ : own_tree_; }
+  Octree own_tree_;
+  Octree* shared_ = nullptr;
   ConstVec3Span pos_{};
   std::span<const double> h_{};
   double factor_ = 1.0;

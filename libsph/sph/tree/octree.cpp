@@ -34,19 +34,26 @@ std::uint32_t split_after(const std::vector<std::uint64_t>& keys, std::uint32_t 
 
 void Octree::build(ConstVec3Span position, std::span<const double> radius, double radius_factor,
                    std::uint32_t leaf_size) {
+  build(position, morton_keys(position, bounding_box(position)), radius, radius_factor, leaf_size);
+}
+
+void Octree::build(ConstVec3Span position, const std::vector<std::uint64_t>& keys,
+                   std::span<const double> radius, double radius_factor, std::uint32_t leaf_size) {
   n_ = position.x.size();
+  if (keys.size() != n_)
+    throw std::invalid_argument("octree: " + std::to_string(keys.size()) + " keys for " +
+                                std::to_string(n_) + " particles");
   if (n_ >= std::numeric_limits<std::uint32_t>::max())
     throw std::invalid_argument("octree: " + std::to_string(n_) +
                                 " particles exceed the 32-bit index range");
   if (!radius.empty() && radius.size() != n_)
-    throw std::invalid_argument("octree: " + std::to_string(radius.size()) +
-                                " radii for " + std::to_string(n_) + " particles");
+    throw std::invalid_argument("octree: " + std::to_string(radius.size()) + " radii for " +
+                                std::to_string(n_) + " particles");
   leaf_size_ = std::max<std::uint32_t>(leaf_size, 1);
   nodes_.clear();
   leaves_.clear();
   if (n_ == 0) return;
 
-  const auto keys = morton_keys(position, bounding_box(position));
   sorted_ = std::is_sorted(keys.begin(), keys.end());
 
   // Breadth-first subdivision; level[k] is the key level at which node k splits next.
@@ -86,8 +93,7 @@ void Octree::build(ConstVec3Span position, std::span<const double> radius, doubl
   fit_internal(true);
 }
 
-void Octree::refit(ConstVec3Span position, std::span<const double> radius,
-                   double radius_factor) {
+void Octree::refit(ConstVec3Span position, std::span<const double> radius, double radius_factor) {
   if (position.x.size() != n_)
     throw std::invalid_argument("octree refit: particle count changed; rebuild instead");
   fit_leaves(position, radius, radius_factor, true);
@@ -208,8 +214,7 @@ std::vector<Node> group_nodes(const Octree& tree, std::uint32_t group_size) {
 }
 
 std::vector<Node> split_mixed_groups(std::vector<Node> groups, ConstVec3Span position,
-                                     std::span<const double> radius, double factor,
-                                     double ratio) {
+                                     std::span<const double> radius, double factor, double ratio) {
   if (radius.empty() || !(ratio > 1)) return groups;
   std::vector<Node> out;
   out.reserve(groups.size());

@@ -40,6 +40,10 @@ class Octree {
   /// particles unless they share one Morton cell at the finest level.
   void build(ConstVec3Span position, std::span<const double> radius, double radius_factor,
              std::uint32_t leaf_size = 16);
+  /// The same with the Morton keys already computed (sph::sort_by_morton's `sorted_keys`:
+  /// those of the positions' bounding box), so a step keys its positions once.
+  void build(ConstVec3Span position, const std::vector<std::uint64_t>& keys,
+             std::span<const double> radius, double radius_factor, std::uint32_t leaf_size = 16);
   /// New positions and radii with the same topology (cheap; exact; efficiency degrades as
   /// particles drift from their Morton order).
   void refit(ConstVec3Span position, std::span<const double> radius, double radius_factor);
@@ -84,11 +88,9 @@ inline constexpr double default_split_ratio = 1.5;
 /// sparse particle (large h) in a group of compact ones multiplies the group's distance tests;
 /// split, it walks alone. `ratio` <= 1 or an empty `radius` leaves the groups as they are.
 std::vector<Node> split_mixed_groups(std::vector<Node> groups, ConstVec3Span position,
-                                     std::span<const double> radius, double factor,
-                                     double ratio);
+                                     std::span<const double> radius, double factor, double ratio);
 
 /// Refresh each group's h_max from `radius` (box and range kept).
-void refresh_group_radius(std::vector<Node>& groups, std::span<const double> radius,
-                          double factor);
+void refresh_group_radius(std::vector<Node>& groups, std::span<const double> radius, double factor);
 
 }  // namespace sph::tree
