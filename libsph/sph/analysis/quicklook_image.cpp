@@ -38,7 +38,15 @@ void write_quicklook_png(const Particles& p, const ImageOptions& o, const std::s
   std::vector<double> value(n);
   if (info(*f).kind == FieldKind::vector3) {
     const auto v = p.vec(*f);
-    for (std::size_t i = 0; i < n; ++i) value[i] = std::sqrt(v.x[i] * v.x[i] + v.y[i] * v.y[i] + v.z[i] * v.z[i]);
+    for (std::size_t i = 0; i < n; ++i)
+      value[i] = std::sqrt(v.x[i] * v.x[i] + v.y[i] * v.y[i] + v.z[i] * v.z[i]);
+  } else if (info(*f).kind == FieldKind::symmetric_tensor) {
+    // The tensor's Frobenius norm (symmetric: off-diagonal components twice).
+    for (std::size_t i = 0; i < n; ++i) {
+      double s2 = 0;
+      for (int c = 0; c < 6; ++c) s2 += (c < 3 ? 1.0 : 2.0) * std::pow(p.component(*f, c)[i], 2);
+      value[i] = std::sqrt(s2);
+    }
   } else if (info(*f).kind == FieldKind::integer) {
     for (std::size_t i = 0; i < n; ++i) value[i] = static_cast<double>(p.integer(*f)[i]);
   } else {
@@ -49,15 +57,22 @@ void write_quicklook_png(const Particles& p, const ImageOptions& o, const std::s
   double u0 = percentile(u, 0.005), u1 = percentile(u, 0.995);
   double w0 = percentile(w, 0.005), w1 = percentile(w, 0.995);
   const double span = std::max({u1 - u0, w1 - w0, 1e-300});
-  u0 -= 0.05 * span; u1 += 0.05 * span; w0 -= 0.05 * span; w1 += 0.05 * span;
+  u0 -= 0.05 * span;
+  u1 += 0.05 * span;
+  w0 -= 0.05 * span;
+  w1 += 0.05 * span;
   const int W = std::max(16, o.width);
   const double px = (u1 - u0) / W;
   const int H = std::max(16, static_cast<int>(std::ceil((w1 - w0) / px)));
   double zc = 0, M = 0;
-  for (std::size_t i = 0; i < n; ++i) { zc += m[i] * x[a2][i]; M += m[i]; }
+  for (std::size_t i = 0; i < n; ++i) {
+    zc += m[i] * x[a2][i];
+    M += m[i];
+  }
   zc /= M;
   const bool has_h = p.has(Field::smoothing_length);
-  std::vector<double> mf(static_cast<std::size_t>(W) * static_cast<std::size_t>(H), 0.0), mw(mf.size(), 0.0);
+  std::vector<double> mf(static_cast<std::size_t>(W) * static_cast<std::size_t>(H), 0.0),
+      mw(mf.size(), 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     const double h = has_h ? p.real(Field::smoothing_length)[i] : 0.0;
     if (o.slice && std::abs(x[a2][i] - zc) >= std::max(h, px)) continue;
@@ -69,14 +84,19 @@ void write_quicklook_png(const Particles& p, const ImageOptions& o, const std::s
         if (di * di + dj * dj > rad * rad) continue;
         const int I = ci + di, J = cj + dj;
         if (I < 0 || J < 0 || I >= W || J >= H) continue;
-        const auto k = static_cast<std::size_t>(J) * static_cast<std::size_t>(W) + static_cast<std::size_t>(I);
+        const auto k =
+            static_cast<std::size_t>(J) * static_cast<std::size_t>(W) + static_cast<std::size_t>(I);
         mf[k] += m[i] * value[i];
         mw[k] += m[i];
       }
   }
   double lo = HUGE_VAL, hi = -HUGE_VAL;
   for (std::size_t k = 0; k < mf.size(); ++k)
-    if (mw[k] > 0) { const double v = mf[k] / mw[k]; lo = std::min(lo, v); hi = std::max(hi, v); }
+    if (mw[k] > 0) {
+      const double v = mf[k] / mw[k];
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
   if (!(hi >= lo)) throw InputError(where, "no particle falls in the picture (slice empty?)");
   if (hi == lo) hi = lo + (lo == 0 ? 1 : std::abs(lo) * 1e-6);
   vtkNew<vtkLookupTable> lut;
@@ -93,7 +113,9 @@ void write_quicklook_png(const Particles& p, const ImageOptions& o, const std::s
     unsigned char c[3] = {0, 0, 0};  // empty pixels black
     if (mw[k] > 0) {
       const unsigned char* q = lut->MapValue(mf[k] / mw[k]);
-      c[0] = q[0]; c[1] = q[1]; c[2] = q[2];
+      c[0] = q[0];
+      c[1] = q[1];
+      c[2] = q[2];
     }
     std::copy(c, c + 3, rgb + 3 * k);  // VTK images start at the bottom row, as w does
   }

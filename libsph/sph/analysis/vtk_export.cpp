@@ -28,11 +28,20 @@ std::string xml_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -89,19 +98,17 @@ void write_vtu(const io::Snapshot& snapshot, const std::string& path) {
       for (vtkIdType i = 0; i < n; ++i) a->SetValue(i, src[static_cast<std::size_t>(i)]);
       grid->GetPointData()->AddArray(a);
     } else {
-      const int nc = fi.kind == FieldKind::vector3 ? 3 : 1;
+      // Vectors as 3 components; symmetric tensors as ParaView's 6 (xx, yy, zz, xy, yz, xz).
+      const int nc = component_count(fi.kind);
+      constexpr int paraview_order[6] = {0, 1, 2, 3, 5, 4};
       vtkNew<vtkDoubleArray> a;
       a->SetName(name.c_str());
       a->SetNumberOfComponents(nc);
       a->SetNumberOfTuples(n);
       double* dst = a->GetPointer(0);
-      if (nc == 3) {
-        const auto v = p.vec(f);
-        for (vtkIdType i = 0; i < n; ++i)
-          for (int c = 0; c < 3; ++c) dst[3 * i + c] = v[c][static_cast<std::size_t>(i)];
-      } else {
-        const auto v = p.real(f);
-        for (vtkIdType i = 0; i < n; ++i) dst[i] = v[static_cast<std::size_t>(i)];
+      for (int c = 0; c < nc; ++c) {
+        const auto v = p.component(f, nc == 6 ? paraview_order[c] : c);
+        for (vtkIdType i = 0; i < n; ++i) dst[nc * i + c] = v[static_cast<std::size_t>(i)];
       }
       grid->GetPointData()->AddArray(a);
     }

@@ -15,61 +15,83 @@ constexpr Dimension rate_of_specific_energy{0, 2, -3, 0};
 constexpr Dimension temperature_dim{0, 0, 0, 1};
 constexpr Dimension specific_entropy{0, 2, -2, -1};
 constexpr Dimension inverse_time{0, 0, -1, 0};
+constexpr Dimension pressure_rate{1, -1, -3, 0};
 
 using K = FieldKind;
+using R = FieldRole;
 // SWIFT's snapshot names (swiftsim io_properties, planetary scheme) and IC names.
 constexpr std::array<FieldInfo, field_count> table{{
-    {Field::position, "position", "Coordinates", "", K::vector3, length, true,
+    {Field::position, "position", "Coordinates", "", K::vector3, length, true, R::evolved,
      "Co-moving position of the particles"},
-    {Field::velocity, "velocity", "Velocities", "", K::vector3, speed, true,
+    {Field::velocity, "velocity", "Velocities", "", K::vector3, speed, true, R::evolved,
      "Peculiar velocities of the particles"},
-    {Field::mass, "mass", "Masses", "", K::real, mass_dim, true, "Masses of the particles"},
+    {Field::mass, "mass", "Masses", "", K::real, mass_dim, true, R::constant,
+     "Masses of the particles"},
     {Field::smoothing_length, "smoothing_length", "SmoothingLengths", "SmoothingLength", K::real,
-     length, true, "Smoothing lengths (FWHM of the kernel) of the particles"},
+     length, true, R::derived, "Smoothing lengths (FWHM of the kernel) of the particles"},
     {Field::internal_energy, "internal_energy", "InternalEnergies", "InternalEnergy", K::real,
-     specific_energy, true, "Specific internal energies of the particles"},
-    {Field::density, "density", "Densities", "Density", K::real, density_dim, true,
+     specific_energy, true, R::evolved, "Specific internal energies of the particles"},
+    {Field::density, "density", "Densities", "Density", K::real, density_dim, true, R::derived,
      "Densities of the particles"},
-    {Field::pressure, "pressure", "Pressures", "Pressure", K::real, pressure_dim, true,
+    {Field::pressure, "pressure", "Pressures", "Pressure", K::real, pressure_dim, true, R::derived,
      "Pressures of the particles"},
-    {Field::particle_id, "particle_id", "ParticleIDs", "", K::integer, none, true,
+    {Field::particle_id, "particle_id", "ParticleIDs", "", K::integer, none, true, R::constant,
      "Unique IDs of the particles"},
-    {Field::material_id, "material_id", "MaterialIDs", "", K::integer, none, true,
+    {Field::material_id, "material_id", "MaterialIDs", "", K::integer, none, true, R::constant,
      "Material IDs of the particles (SWIFT numbering: type*100 + index)"},
     {Field::acceleration, "acceleration", "Accelerations", "", K::vector3, acceleration_dim, true,
-     "Accelerations of the particles"},
+     R::derived, "Accelerations of the particles"},
     {Field::internal_energy_rate, "internal_energy_rate", "InternalEnergyRates", "", K::real,
-     rate_of_specific_energy, false, "Time derivative of the specific internal energy"},
-    {Field::sound_speed, "sound_speed", "SoundSpeeds", "", K::real, speed, true,
+     rate_of_specific_energy, false, R::derived, "Time derivative of the specific internal energy"},
+    {Field::sound_speed, "sound_speed", "SoundSpeeds", "", K::real, speed, true, R::derived,
      "Sound speeds of the particles"},
     {Field::temperature, "temperature", "Temperatures", "", K::real, temperature_dim, true,
-     "Temperatures of the particles"},
-    {Field::entropy, "entropy", "Entropies", "", K::real, specific_entropy, true,
+     R::diagnostic, "Temperatures of the particles"},
+    {Field::entropy, "entropy", "Entropies", "", K::real, specific_entropy, true, R::diagnostic,
      "Specific entropies of the particles"},
-    {Field::potential, "potential", "Potentials", "", K::real, specific_energy, true,
+    {Field::potential, "potential", "Potentials", "", K::real, specific_energy, true, R::derived,
      "Specific gravitational potentials of the particles (zero at infinity)"},
-    {Field::grad_h, "grad_h", "GradH", "", K::real, none, false,
+    {Field::grad_h, "grad_h", "GradH", "", K::real, none, false, R::derived,
      "Grad-h correction Omega (Springel & Hernquist 2002)"},
     {Field::velocity_divergence, "velocity_divergence", "VelocityDivergences", "", K::real,
-     inverse_time, false, "SPH estimate of div v"},
+     inverse_time, false, R::derived, "SPH estimate of div v"},
     {Field::velocity_curl, "velocity_curl", "VelocityCurls", "", K::real, inverse_time, false,
-     "SPH estimate of |curl v|"},
+     R::derived, "SPH estimate of |curl v|"},
     {Field::signal_velocity, "signal_velocity", "SignalVelocities", "", K::real, speed, false,
-     "Maximal pairwise signal velocity"},
+     R::derived, "Maximal pairwise signal velocity"},
     {Field::neighbour_count, "neighbour_count", "NeighbourCounts", "", K::integer, none, false,
-     "Number of neighbours inside the kernel support"},
+     R::diagnostic, "Number of neighbours inside the kernel support"},
     {Field::velocity_half, "velocity_half", "HalfStepVelocities", "", K::vector3, speed, false,
-     "Leapfrog velocity at the half step"},
+     R::evolved, "Leapfrog velocity at the half step"},
     {Field::internal_energy_half, "internal_energy_half", "HalfStepInternalEnergies", "", K::real,
-     specific_energy, false, "Leapfrog specific internal energy at the half step"},
+     specific_energy, false, R::evolved, "Leapfrog specific internal energy at the half step"},
     {Field::peak_pressure, "peak_pressure", "PeakPressures", "", K::real, pressure_dim, true,
-     "Highest pressure each particle has reached"},
-    {Field::clump_id, "clump_id", "ClumpIDs", "", K::integer, none, true,
+     R::diagnostic, "Highest pressure each particle has reached"},
+    {Field::deviatoric_stress, "deviatoric_stress", "DeviatoricStresses", "", K::symmetric_tensor,
+     pressure_dim, true, R::evolved,
+     "Deviatoric stress tensors S (xx, yy, zz, xy, xz, yz) of the particles"},
+    {Field::deviatoric_stress_rate, "deviatoric_stress_rate", "DeviatoricStressRates", "",
+     K::symmetric_tensor, pressure_rate, false, R::derived,
+     "Time derivative of the deviatoric stress (Jaumann rate)"},
+    {Field::deviatoric_stress_half, "deviatoric_stress_half", "HalfStepDeviatoricStresses", "",
+     K::symmetric_tensor, pressure_dim, false, R::evolved,
+     "Leapfrog deviatoric stress at the half step"},
+    {Field::clump_id, "clump_id", "ClumpIDs", "", K::integer, none, true, R::diagnostic,
      "Friends-of-friends clump of each particle (1 = most massive, 0: none)"},
-    {Field::remnant_id, "remnant_id", "RemnantIDs", "", K::integer, none, true,
+    {Field::remnant_id, "remnant_id", "RemnantIDs", "", K::integer, none, true, R::diagnostic,
      "Bound remnant of each particle (1 = most massive, 0: none)"},
     {Field::disk_component, "disk_component", "DiskComponents", "", K::integer, none, true,
-     "Planet (0), disk (1) or escaping (2) about the largest remnant"},
+     R::diagnostic, "Planet (0), disk (1) or escaping (2) about the largest remnant"},
+}};
+
+// What the leapfrog integrates (integrator/leapfrog.hpp): each quantity with its rate and its
+// half-step copy. Position is drifted by the half-step velocity (its rate's half-step copy).
+constexpr std::array<Evolution, 4> evolution_table{{
+    {Field::position, Field::velocity, Field::count_, false},
+    {Field::velocity, Field::acceleration, Field::velocity_half, false},
+    // u >= 0: the kicks clamp u at 0 as SWIFT clamps at its minimal energy (time_step.hpp).
+    {Field::internal_energy, Field::internal_energy_rate, Field::internal_energy_half, true},
+    {Field::deviatoric_stress, Field::deviatoric_stress_rate, Field::deviatoric_stress_half, false},
 }};
 
 constexpr bool table_in_enum_order() {
@@ -81,8 +103,22 @@ static_assert(table_in_enum_order(), "fields.cpp table must follow the Field enu
 
 }  // namespace
 
-const FieldInfo& info(Field f) { return table[index(f)]; }
-const std::array<FieldInfo, field_count>& all_fields() { return table; }
+const FieldInfo& info(Field f) {
+  return table[index(f)];
+}
+const std::array<FieldInfo, field_count>& all_fields() {
+  return table;
+}
+
+std::span<const Evolution> evolved_quantities() {
+  return evolution_table;
+}
+
+const Evolution* evolution_of(Field f) {
+  for (const Evolution& e : evolution_table)
+    if (e.value == f) return &e;
+  return nullptr;
+}
 
 std::optional<Field> field_by_name(std::string_view name) {
   for (const auto& fi : table)

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string_view>
 
 namespace sph {
@@ -27,23 +28,44 @@ enum class Field : std::uint8_t {
   temperature,
   entropy,
   potential,
-  grad_h,            // Omega_i of Springel & Hernquist (2002), eq. 8
+  grad_h,  // Omega_i of Springel & Hernquist (2002), eq. 8
   velocity_divergence,
-  velocity_curl,     // |curl v|, for the Balsara switch
-  signal_velocity,   // max_j v_sig,ij
+  velocity_curl,    // |curl v|, for the Balsara switch
+  signal_velocity,  // max_j v_sig,ij
   neighbour_count,
-  velocity_half,          // leapfrog: v at the half step while forces use the predicted v
-  internal_energy_half,   // leapfrog: u at the half step
+  velocity_half,         // leapfrog: v at the half step while forces use the predicted v
+  internal_energy_half,  // leapfrog: u at the half step
   peak_pressure,
+  deviatoric_stress,       // S of sigma = -P I + S (strength, issue 21): symmetric tensor
+  deviatoric_stress_rate,  // dS/dt
+  deviatoric_stress_half,  // leapfrog: S at the half step
   clump_id,
   remnant_id,
   disk_component,  // analyze disk: 0 planet, 1 disk, 2 escaping
-  count_  // number of fields, keep last
+  count_           // number of fields, keep last
 };
 
 inline constexpr std::size_t field_count = static_cast<std::size_t>(Field::count_);
 
-enum class FieldKind : std::uint8_t { real, vector3, integer };
+/// real: one double; vector3: x, y, z; symmetric_tensor: the six independent components of a
+/// symmetric 3x3 tensor in SWIFT's order xx, yy, zz, xy, xz, yz (files: an (N, 6) dataset);
+/// integer: one int64.
+enum class FieldKind : std::uint8_t { real, vector3, integer, symmetric_tensor };
+
+/// Number of double components of a kind (0 for integer).
+constexpr int component_count(FieldKind k) {
+  return k == FieldKind::real               ? 1
+         : k == FieldKind::vector3          ? 3
+         : k == FieldKind::symmetric_tensor ? 6
+                                            : 0;
+}
+
+/// What the step does with a field:
+///   constant:   set by the initial conditions, never changed by a run (mass, IDs);
+///   evolved:    integrated in time by the leapfrog (see Evolution): values, half-step copies;
+///   derived:    recomputed from the evolved state by a stage of every step (density, P, rates);
+///   diagnostic: kept for the user, read by no stage (peak pressure, clump IDs, ...).
+enum class FieldRole : std::uint8_t { constant, evolved, derived, diagnostic };
 
 /// Exponents of mass, length, time and temperature in the field's unit (SWIFT's U_M, U_L, U_t,
 /// U_T exponents), used to convert files written in other units to SI.
@@ -58,17 +80,33 @@ struct FieldInfo {
   std::string_view ic_name;     ///< SWIFT IC dataset, e.g. "SmoothingLength" (empty: same)
   FieldKind kind;
   Dimension dimension;
-  bool written;                 ///< snapshots carry it when it is allocated
+  bool written;  ///< snapshots carry it when it is allocated
+  FieldRole role;
   std::string_view description;
+};
+
+/// An evolved quantity: value, its rate, and its half-step copy (Field::count_: none; the
+/// value is then drifted by its rate's half-step copy, as position by velocity_half). A new
+/// evolved quantity (deviatoric stress, damage) is one row in fields.cpp: the leapfrog and the
+/// checkpoints pick it up without new code.
+struct Evolution {
+  Field value, rate, half;
+  bool non_negative;  ///< clamp at 0 after each kick (u >= 0)
 };
 
 /// Metadata of one field.
 const FieldInfo& info(Field f);
 /// All fields in enum order.
 const std::array<FieldInfo, field_count>& all_fields();
+/// The evolved quantities, in integration order.
+std::span<const Evolution> evolved_quantities();
+/// The evolution of `f`, or null if `f` is not an evolved value.
+const Evolution* evolution_of(Field f);
 /// The field whose code name, SWIFT name or IC name is `name`.
 std::optional<Field> field_by_name(std::string_view name);
 
-constexpr std::size_t index(Field f) { return static_cast<std::size_t>(f); }
+constexpr std::size_t index(Field f) {
+  return static_cast<std::size_t>(f);
+}
 
 }  // namespace sph

@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace sph {
 namespace {
-int components(FieldKind k) { return k == FieldKind::vector3 ? 3 : (k == FieldKind::real ? 1 : 0); }
+int components(FieldKind k) {
+  return component_count(k);
+}
 
 template <class T>
 void apply_permutation(std::vector<T>& v, std::span<const std::size_t> order, std::vector<T>& tmp) {
@@ -73,6 +76,19 @@ ConstVec3Span Particles::vec(Field f) const {
   const auto& r = storage_[index(f)].real;
   return {r[0], r[1], r[2]};
 }
+std::span<double> Particles::component(Field f, int c) {
+  (void)std::as_const(*this).component(f, c);  // the checks
+  return storage_[index(f)].real[static_cast<std::size_t>(c)];
+}
+std::span<const double> Particles::component(Field f, int c) const {
+  const FieldInfo& fi = info(f);
+  if (!allocated_[index(f)])
+    throw std::logic_error("particle field '" + std::string(fi.name) + "' is not allocated");
+  if (c < 0 || c >= component_count(fi.kind))
+    throw std::logic_error("particle field '" + std::string(fi.name) + "' has no component " +
+                           std::to_string(c));
+  return storage_[index(f)].real[static_cast<std::size_t>(c)];
+}
 std::span<std::int64_t> Particles::integer(Field f) {
   check(f, FieldKind::integer);
   return storage_[index(f)].integer;
@@ -102,7 +118,8 @@ void Particles::append(const Particles& other) {
     Storage& s = storage_[index(f)];
     const Storage& o = other.storage_[index(f)];
     const FieldKind k = info(f).kind;
-    if (k == FieldKind::integer) std::copy(o.integer.begin(), o.integer.end(), s.integer.begin() + n0);
+    if (k == FieldKind::integer)
+      std::copy(o.integer.begin(), o.integer.end(), s.integer.begin() + n0);
     for (int c = 0; c < components(k); ++c)
       std::copy(o.real[c].begin(), o.real[c].end(), s.real[c].begin() + n0);
   }

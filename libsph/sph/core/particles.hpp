@@ -45,6 +45,10 @@ class Particles {
   std::span<const double> real(Field f) const;
   Vec3Span vec(Field f);
   ConstVec3Span vec(Field f) const;
+  /// Component c (0 .. component_count(kind) - 1) of a real, vector or tensor field: the
+  /// generic access of the leapfrog, the checkpoints and the file writers.
+  std::span<double> component(Field f, int c);
+  std::span<const double> component(Field f, int c) const;
   std::span<std::int64_t> integer(Field f);
   std::span<const std::int64_t> integer(Field f) const;
 
@@ -62,7 +66,7 @@ class Particles {
 
  private:
   struct Storage {
-    std::array<std::vector<double>, 3> real;  // component arrays; scalars use [0]
+    std::array<std::vector<double>, 6> real;  // component arrays; scalars use [0]
     std::vector<std::int64_t> integer;
   };
   void check(Field f, FieldKind kind) const;

@@ -1,0 +1,35 @@
+#pragma once
+// Kick-drift-kick leapfrog (Springel 2005, GADGET-2 sec. 3; Price 2012 sec. 6) over the table
+// of evolved quantities (core/fields.hpp, Evolution): for each quantity q with rate r and
+// half-step copy q_half,
+//   kick_drift:  q_half = q + r dt/2;  x += v_half dt;  predict q = q_half + r dt/2
+//   final_kick:  q = q_half + r_new dt/2         (after the derivatives at the new positions)
+// A quantity is integrated only when the scene has a stage that sets its rate (`active`), so
+// a field that an IC carries but no effect evolves stays as it is. Element-wise, no sums: the
+// result does not depend on the thread count.
+#include <utility>
+#include <vector>
+
+#include "sph/core/particles.hpp"
+#include "sph/tree/boundary.hpp"
+
+namespace sph::integrator {
+
+class Leapfrog {
+ public:
+  /// `evolved`: the values whose rates the scene's stages set (position and velocity always).
+  Leapfrog(std::vector<Field> evolved, tree::Boundary boundary)
+      : evolved_(std::move(evolved)), boundary_(boundary) {}
+
+  /// First half kick, drift (positions wrapped into a periodic box) and prediction.
+  void kick_drift(Particles& p, double dt) const;
+  /// Second half kick with the new rates.
+  void final_kick(Particles& p, double dt) const;
+
+ private:
+  bool kicked(const Evolution& e) const;
+  std::vector<Field> evolved_;
+  tree::Boundary boundary_;
+};
+
+}  // namespace sph::integrator

@@ -1,0 +1,90 @@
+// The leapfrog over the evolved-quantity table (integrator/leapfrog.hpp), against hand values:
+// with constant rates one kick-drift-kick step is exact (q(dt) = q + r dt; x(dt) = x + v dt +
+// a dt^2/2), so the tolerance is round-off (a few ulp of the values). A quantity whose rate no
+// stage sets (not in `evolved`) must not move; u is clamped at 0 after each kick.
+#include "sph/integrator/leapfrog.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sph/core/particles.hpp"
+
+namespace sph::integrator {
+namespace {
+
+Particles one_particle() {
+  Particles p(1);
+  for (Field f :
+       {Field::position, Field::velocity, Field::velocity_half, Field::acceleration,
+        Field::internal_energy, Field::internal_energy_rate, Field::internal_energy_half,
+        Field::deviatoric_stress, Field::deviatoric_stress_rate, Field::deviatoric_stress_half})
+    p.require(f);
+  for (int c = 0; c < 3; ++c) {
+    p.vec(Field::position)[c][0] = 1.0 + c;
+    p.vec(Field::velocity)[c][0] = 0.5 * c - 1.0;
+    p.vec(Field::acceleration)[c][0] = 0.25 * (c + 1);
+  }
+  p.real(Field::internal_energy)[0] = 10.0;
+  p.real(Field::internal_energy_rate)[0] = -3.0;
+  for (int c = 0; c < 6; ++c) {
+    p.component(Field::deviatoric_stress, c)[0] = 100.0 * (c + 1);
+    p.component(Field::deviatoric_stress_rate, c)[0] = -7.0 * c + 2.0;
+  }
+  return p;
+}
+
+TEST(Leapfrog, ConstantRatesGiveTheExactStep) {
+  Particles p = one_particle();
+  const double dt = 0.5;
+  const Leapfrog lf(
+      {Field::position, Field::velocity, Field::internal_energy, Field::deviatoric_stress},
+      tree::Boundary::open());
+  lf.kick_drift(p, dt);
+  lf.final_kick(p, dt);  // the rates are unchanged: constant
+  for (int c = 0; c < 3; ++c) {
+    const double x0 = 1.0 + c, v0 = 0.5 * c - 1.0, a = 0.25 * (c + 1);
+    EXPECT_NEAR(p.vec(Field::position)[c][0], x0 + v0 * dt + 0.5 * a * dt * dt, 1e-15);
+    EXPECT_NEAR(p.vec(Field::velocity)[c][0], v0 + a * dt, 1e-15);
+  }
+  EXPECT_NEAR(p.real(Field::internal_energy)[0], 10.0 - 3.0 * dt, 1e-14);
+  // The tensor (a table row, no code of its own) is integrated component by component.
+  for (int c = 0; c < 6; ++c)
+    EXPECT_NEAR(p.component(Field::deviatoric_stress, c)[0],
+                100.0 * (c + 1) + (-7.0 * c + 2.0) * dt, 1e-12);
+}
+
+TEST(Leapfrog, QuantitiesWithoutAStageStayPut) {
+  Particles p = one_particle();
+  const Leapfrog lf({Field::position, Field::velocity}, tree::Boundary::open());
+  lf.kick_drift(p, 0.5);
+  lf.final_kick(p, 0.5);
+  EXPECT_EQ(p.real(Field::internal_energy)[0], 10.0);
+  for (int c = 0; c < 6; ++c)
+    EXPECT_EQ(p.component(Field::deviatoric_stress, c)[0], 100.0 * (c + 1));
+}
+
+TEST(Leapfrog, InternalEnergyIsClampedAtZero) {
+  Particles p = one_particle();
+  p.real(Field::internal_energy_rate)[0] = -100.0;  // would take u = 10 to -40 in dt = 0.5
+  const Leapfrog lf({Field::position, Field::velocity, Field::internal_energy},
+                    tree::Boundary::open());
+  lf.kick_drift(p, 0.5);
+  EXPECT_EQ(p.real(Field::internal_energy_half)[0], 0.0);
+  EXPECT_EQ(p.real(Field::internal_energy)[0], 0.0);
+}
+
+TEST(Leapfrog, PeriodicAxesWrapThePositions) {
+  Particles p = one_particle();
+  tree::Boundary b;
+  b.periodic[0] = true;
+  b.length[0] = 1.5;  // x = 1 + (-1)(0.5) + ... wraps into [0, 1.5)
+  p.vec(Field::velocity)[0][0] = 2.0;
+  p.vec(Field::acceleration)[0][0] = 0.0;
+  const Leapfrog lf({Field::position, Field::velocity}, b);
+  lf.kick_drift(p, 0.5);  // x = 1 + 2 * 0.5 = 2 -> 0.5
+  EXPECT_NEAR(p.vec(Field::position)[0][0], 0.5, 1e-15);
+}
+
+}  // namespace
+}  // namespace sph::integrator
