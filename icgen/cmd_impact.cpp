@@ -8,6 +8,7 @@
 
 #include "sph/app/subcommands.hpp"
 #include "sph/core/error.hpp"
+#include "sph/eos/material_ids.hpp"
 #include "sph/icgen/impact.hpp"
 #include "sph/io/snapshot.hpp"
 
@@ -23,11 +24,11 @@ struct ImpactArgs {
 
 sph::app::Subcommand impact_command("icgen", [](CLI::App& parent) {
   auto* cmd = parent.add_subcommand(
-      "impact", "two bodies on a collision course: the Keplerian two-body orbit traced back "
-                "from contact, centre-of-mass frame (SWIFT snapshot)");
+      "impact",
+      "two bodies on a collision course: the Keplerian two-body orbit traced back "
+      "from contact, centre-of-mass frame (SWIFT snapshot)");
   auto a = std::make_shared<ImpactArgs>();
-  cmd->add_option("--target", a->target, "target body snapshot ('-' = standard input)")
-      ->required();
+  cmd->add_option("--target", a->target, "target body snapshot ('-' = standard input)")->required();
   cmd->add_option("--impactor", a->impactor, "impactor body snapshot ('-' = standard input)")
       ->required();
   cmd->add_option("--speed", a->speed, "relative speed at contact")->required();
@@ -47,10 +48,13 @@ sph::app::Subcommand impact_command("icgen", [](CLI::App& parent) {
     if (a->target == "-" && a->impactor == "-")
       throw sph::InputError("--target/--impactor", "only one input can be standard input");
     if (!a->angle && !a->impact_parameter)
-      throw sph::InputError("--angle", "give the impact angle (--angle DEG, 0 = head on) or "
-                                       "--impact-parameter B");
-    const sph::io::Snapshot target = sph::io::read_snapshot(a->target);
-    const sph::io::Snapshot impactor = sph::io::read_snapshot(a->impactor);
+      throw sph::InputError("--angle",
+                            "give the impact angle (--angle DEG, 0 = head on) or "
+                            "--impact-parameter B");
+    sph::io::ReadOptions read;
+    read.check = sph::eos::check_material_ids;
+    const sph::io::Snapshot target = sph::io::read_snapshot(a->target, read);
+    const sph::io::Snapshot impactor = sph::io::read_snapshot(a->impactor, read);
     sph::icgen::ImpactSetup setup;
     setup.speed = a->speed;
     setup.speed_unit =
@@ -72,8 +76,8 @@ sph::app::Subcommand impact_command("icgen", [](CLI::App& parent) {
         r.target.mass, r.target.radius / 1e3, r.target.radius_source.c_str(), r.impactor.mass,
         r.impactor.radius / 1e3, r.impactor.radius_source.c_str(), o.v_esc / 1e3, o.v_inf / 1e3,
         o.v_c / 1e3, o.v_c / o.v_esc, o.b, o.angle_deg, o.eccentricity,
-        std::hypot(o.r0[0], o.r0[1]) / 1e3, a->separation, o.initial_speed / 1e3,
-        o.contact_time, r.snapshot.particles.size());
+        std::hypot(o.r0[0], o.r0[1]) / 1e3, a->separation, o.initial_speed / 1e3, o.contact_time,
+        r.snapshot.particles.size());
     std::cerr << line;
   });
 });

@@ -6,6 +6,7 @@
 
 #include "sph/app/program.hpp"
 #include "sph/core/error.hpp"
+#include "sph/eos/material_ids.hpp"
 #include "sph/integrator/simulation.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/scene/scene.hpp"
@@ -19,8 +20,9 @@ int main(int argc, char** argv) {
   int threads = 0;
   bool quiet = false;
   app.add_option("scene", scene_path, "Scene file (TOML)")->required();
-  app.add_option("--ic", ic, "Initial conditions (HDF5, SWIFT layout; - for standard input); "
-                             "overrides run.ic");
+  app.add_option("--ic", ic,
+                 "Initial conditions (HDF5, SWIFT layout; - for standard input); "
+                 "overrides run.ic");
   app.add_option("--out", out, "Output folder; overrides run.output_dir");
   app.add_option("--set", overrides, "Override a scene entry: section.key=value (repeatable)");
   app.add_option("--threads", threads, "OpenMP threads (default: all cores)")
@@ -50,6 +52,7 @@ int main(int argc, char** argv) {
       throw sph::InputError(scene_path, "no initial conditions: set [run] ic or pass --ic");
     sph::io::ReadOptions ro;
     if (!scene.hydro) ro.required = {sph::Field::position, sph::Field::velocity, sph::Field::mass};
+    ro.check = sph::eos::check_material_ids;
     sph::io::Snapshot initial = sph::io::read_snapshot(scene.run.ic, ro);
     sph::integrator::run_scene(scene, std::move(initial), options);
   });

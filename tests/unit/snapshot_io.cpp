@@ -1,8 +1,6 @@
 // Snapshot I/O in SWIFT's layout: bit-identical round trips (file and in-memory image),
 // SWIFT IC names written by another tool (h5py), unit conversion, and every bad-input case
 // of issue 2 with its own message and no output left behind.
-#include "sph/io/snapshot.hpp"
-
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
@@ -13,7 +11,9 @@
 #include <limits>
 
 #include "sph/core/error.hpp"
+#include "sph/eos/material_ids.hpp"
 #include "sph/io/atomic_file.hpp"
+#include "sph/io/snapshot.hpp"
 #include "support/particles_fixture.hpp"
 #include "support/temp_dir.hpp"
 
@@ -84,9 +84,8 @@ TEST(SnapshotIO, FilesCarryNoClockTimes) {
   write_snapshot(dir.file("snap.h5"), sample_snapshot(10));
   hid_t f = H5Fopen(dir.file("snap.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(f, 0);
-  for (const char* name : {"/Header", "/PartType0", "/PartType0/Coordinates",
-                           "/PartType0/Masses", "/PartType0/ParticleIDs",
-                           "/PartType0/MaterialIDs"}) {
+  for (const char* name : {"/Header", "/PartType0", "/PartType0/Coordinates", "/PartType0/Masses",
+                           "/PartType0/ParticleIDs", "/PartType0/MaterialIDs"}) {
     H5O_info_t info;
     ASSERT_GE(H5Oget_info_by_name2(f, name, &info, H5O_INFO_TIME, H5P_DEFAULT), 0) << name;
     EXPECT_EQ(info.ctime, 0) << name;
@@ -110,16 +109,14 @@ TEST(SnapshotIO, WritesSwiftHeaderAndUnits) {
   H5Aread(a, H5T_NATIVE_DOUBLE, &u_l);
   H5Aclose(a);
   EXPECT_EQ(u_l, 100.0);  // SI metre in cm
-  for (const char* name : {"Coordinates", "Velocities", "Masses", "SmoothingLengths",
-                           "InternalEnergies", "Densities", "Pressures", "ParticleIDs",
-                           "MaterialIDs"}) {
-    EXPECT_GT(H5Lexists(f, (std::string("/PartType0/") + name).c_str(), H5P_DEFAULT), 0)
-        << name;
+  for (const char* name :
+       {"Coordinates", "Velocities", "Masses", "SmoothingLengths", "InternalEnergies", "Densities",
+        "Pressures", "ParticleIDs", "MaterialIDs"}) {
+    EXPECT_GT(H5Lexists(f, (std::string("/PartType0/") + name).c_str(), H5P_DEFAULT), 0) << name;
   }
   // SWIFT's IC reader looks for the singular names: they are there too (hard links).
   for (const char* name : {"SmoothingLength", "InternalEnergy", "Density", "Pressure"})
-    EXPECT_GT(H5Lexists(f, (std::string("/PartType0/") + name).c_str(), H5P_DEFAULT), 0)
-        << name;
+    EXPECT_GT(H5Lexists(f, (std::string("/PartType0/") + name).c_str(), H5P_DEFAULT), 0) << name;
   // MaterialIDs are 32-bit integers, as SWIFT writes and reads them.
   hid_t d = H5Dopen2(f, "/PartType0/MaterialIDs", H5P_DEFAULT);
   hid_t t = H5Dget_type(d);
@@ -184,7 +181,9 @@ with h5py.File(sys.argv[1], "w") as f:
 
 std::string read_error(const std::string& path) {
   try {
-    read_snapshot(path);
+    ReadOptions options;
+    options.check = eos::check_material_ids;  // as sphrun and icgen read initial conditions
+    read_snapshot(path, options);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -212,7 +211,8 @@ TEST(SnapshotBadInput, NotHdf5) {
   std::ofstream(dir.file("text.h5")) << "this is not hdf5\n";
   EXPECT_EQ(read_error(dir.file("text.h5")), dir.file("text.h5") + ": is not an HDF5 file");
   std::ofstream(dir.file("empty.h5")).close();
-  EXPECT_EQ(read_error(dir.file("empty.h5")), dir.file("empty.h5") + ": is empty, not an HDF5 file");
+  EXPECT_EQ(read_error(dir.file("empty.h5")),
+            dir.file("empty.h5") + ": is empty, not an HDF5 file");
   EXPECT_THROW(snapshot_from_bytes("garbage", "-"), InputError);
 }
 
@@ -225,7 +225,8 @@ TEST(SnapshotBadInput, TruncatedFile) {
 
 TEST(SnapshotBadInput, MissingRequiredDataset) {
   test::TempDir dir;
-  EXPECT_NE(damaged(dir, "del f['PartType0/Masses']").find("required dataset /PartType0/Masses is missing"),
+  EXPECT_NE(damaged(dir, "del f['PartType0/Masses']")
+                .find("required dataset /PartType0/Masses is missing"),
             std::string::npos);
   EXPECT_NE(damaged(dir, "del f['PartType0/SmoothingLengths']\ndel f['PartType0/SmoothingLength']")
                 .find("/PartType0/SmoothingLengths (or SmoothingLength) is missing"),
@@ -236,8 +237,9 @@ TEST(SnapshotBadInput, MissingRequiredDataset) {
 
 TEST(SnapshotBadInput, WrongShapeOrLength) {
   test::TempDir dir;
-  EXPECT_NE(damaged(dir, "del f['PartType0/Coordinates']\n"
-                         "f['PartType0/Coordinates'] = np.zeros((20, 2))")
+  EXPECT_NE(damaged(dir,
+                    "del f['PartType0/Coordinates']\n"
+                    "f['PartType0/Coordinates'] = np.zeros((20, 2))")
                 .find("/PartType0/Coordinates has shape (20, 2), expected (N, 3)"),
             std::string::npos);
   EXPECT_NE(damaged(dir, "del f['PartType0/Masses']\nf['PartType0/Masses'] = np.ones(19)")
@@ -267,9 +269,9 @@ TEST(SnapshotBadInput, NonPositiveMassOrSmoothingLength) {
 
 TEST(SnapshotBadInput, DuplicateIds) {
   test::TempDir dir;
-  EXPECT_NE(damaged(dir, "f['PartType0/ParticleIDs'][9] = 4")
-                .find("duplicate ID 4 at entries 3 and 9"),
-            std::string::npos);
+  EXPECT_NE(
+      damaged(dir, "f['PartType0/ParticleIDs'][9] = 4").find("duplicate ID 4 at entries 3 and 9"),
+      std::string::npos);
 }
 
 TEST(SnapshotBadInput, UnknownMaterialId) {

@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "sph/core/particles.hpp"
+
 namespace sph::eos {
 
 /// EOS type: the hundreds digit of a material ID.
@@ -31,6 +33,9 @@ const std::vector<MaterialIdInfo>& material_ids();
 /// True if `id` is a SWIFT planetary material ID this toolchain knows (built-in or in the
 /// custom range 900-909).
 bool is_known_material_id(std::int64_t id);
+/// InputError(where, ...) naming the first particle whose material ID is not known (set as
+/// io::ReadOptions::check by the programs that read initial conditions).
+void check_material_ids(const Particles& p, const std::string& where);
 /// The name of a known ID ("id 123" otherwise).
 std::string material_name(std::int64_t id);
 /// A material given by name or by number, e.g. "granite" or "101".

@@ -1,7 +1,7 @@
 #include "sph/io/snapshot.hpp"
 
-#include <hdf5_hl.h>
 #include <hdf5.h>
+#include <hdf5_hl.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,6 @@
 
 #include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
-#include "sph/eos/material_ids.hpp"
 #include "sph/io/atomic_file.hpp"
 #include "sph/io/hdf5_handle.hpp"
 #include "sph/io/streams.hpp"
@@ -26,18 +25,17 @@ const char* const particle_group = "/PartType0";
 
 // ---- writing helpers --------------------------------------------------------------------
 
-void write_attribute(hid_t loc, const char* name, hid_t mem_type, const void* data,
-                     hsize_t count) {
+void write_attribute(hid_t loc, const char* name, hid_t mem_type, const void* data, hsize_t count) {
   Handle space = detail::dataspace_handle(count == 1 ? H5Screate(H5S_SCALAR)
                                                      : H5Screate_simple(1, &count, nullptr));
-  hid_t file_type = mem_type == H5T_NATIVE_DOUBLE   ? H5T_IEEE_F64LE
-                    : mem_type == H5T_NATIVE_FLOAT  ? H5T_IEEE_F32LE
-                    : mem_type == H5T_NATIVE_INT    ? H5T_STD_I32LE
-                    : mem_type == H5T_NATIVE_LLONG  ? H5T_STD_I64LE
-                    : mem_type == H5T_NATIVE_UINT   ? H5T_STD_U32LE
-                                                    : mem_type;
-  Handle attr = detail::attribute_handle(
-      H5Acreate2(loc, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT));
+  hid_t file_type = mem_type == H5T_NATIVE_DOUBLE  ? H5T_IEEE_F64LE
+                    : mem_type == H5T_NATIVE_FLOAT ? H5T_IEEE_F32LE
+                    : mem_type == H5T_NATIVE_INT   ? H5T_STD_I32LE
+                    : mem_type == H5T_NATIVE_LLONG ? H5T_STD_I64LE
+                    : mem_type == H5T_NATIVE_UINT  ? H5T_STD_U32LE
+                                                   : mem_type;
+  Handle attr =
+      detail::attribute_handle(H5Acreate2(loc, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT));
   if (!attr.valid() || H5Awrite(attr, mem_type, data) < 0)
     throw std::runtime_error(std::string("HDF5: cannot write attribute ") + name);
 }
@@ -115,13 +113,15 @@ void write_field(hid_t group, const Particles& p, Field f) {
     if (!dataset.valid() || H5Dwrite(dataset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
       throw std::runtime_error("HDF5: cannot write dataset " + name);
   };
-  if (fi.kind == FieldKind::vector3) {
-    hsize_t dims[2] = {n, 3};
+  const int comps = component_count(fi.kind);
+  if (comps > 1) {  // vectors (N, 3) and symmetric tensors (N, 6), as SWIFT writes them
+    hsize_t dims[2] = {n, static_cast<hsize_t>(comps)};
     Handle space = detail::dataspace_handle(H5Screate_simple(2, dims, nullptr));
-    const auto v = p.vec(f);
-    std::vector<double> buffer(3 * n);
-    for (std::size_t i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) buffer[3 * i + c] = v[c][i];
+    std::vector<double> buffer(static_cast<std::size_t>(comps) * n);
+    for (int c = 0; c < comps; ++c) {
+      const auto v = p.component(f, c);
+      for (std::size_t i = 0; i < n; ++i) buffer[static_cast<std::size_t>(comps) * i + c] = v[i];
+    }
     create_and_write(H5T_IEEE_F64LE, space, H5T_NATIVE_DOUBLE, buffer.data());
   } else {
     hsize_t dims[1] = {n};
@@ -225,7 +225,9 @@ struct FileUnits {
   }
 };
 
-bool has_link(hid_t loc, const char* name) { return H5Lexists(loc, name, H5P_DEFAULT) > 0; }
+bool has_link(hid_t loc, const char* name) {
+  return H5Lexists(loc, name, H5P_DEFAULT) > 0;
+}
 
 bool read_double_attribute(hid_t loc, const char* name, std::vector<double>& out) {
   if (H5Aexists(loc, name) <= 0) return false;
@@ -298,8 +300,9 @@ bool read_field(hid_t group, Field f, Particles& p, std::size_t& n, bool& n_know
   const int rank = H5Sget_simple_extent_ndims(space);
   hsize_t dims[H5S_MAX_RANK] = {};
   if (rank > 0) H5Sget_simple_extent_dims(space, dims, nullptr);
-  const bool vector = fi.kind == FieldKind::vector3;
-  const bool shape_ok = vector ? (rank == 2 && dims[1] == 3)
+  const int comps = component_count(fi.kind);
+  const bool vector = comps > 1;
+  const bool shape_ok = vector ? (rank == 2 && dims[1] == static_cast<hsize_t>(comps))
                                : (rank == 1 || (rank == 2 && dims[1] == 1));
   if (!shape_ok) {
     std::ostringstream shape;
@@ -307,12 +310,11 @@ bool read_field(hid_t group, Field f, Particles& p, std::size_t& n, bool& n_know
     for (int k = 0; k < rank; ++k) shape << (k ? ", " : "") << dims[k];
     shape << (rank == 1 ? ",)" : ")");
     throw InputError(name, where + " has shape " + shape.str() + ", expected " +
-                               (vector ? "(N, 3)" : "(N,)"));
+                               (vector ? "(N, " + std::to_string(comps) + ")" : "(N,)"));
   }
   Handle type = detail::type_handle(H5Dget_type(dataset));
   const H5T_class_t cls = H5Tget_class(type);
-  if (cls != H5T_INTEGER && cls != H5T_FLOAT)
-    throw InputError(name, where + " is not numeric");
+  if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw InputError(name, where + " is not numeric");
   const std::size_t count = dims[0];
   if (!n_known) {
     n = count;
@@ -325,26 +327,23 @@ bool read_field(hid_t group, Field f, Particles& p, std::size_t& n, bool& n_know
   p.require(f);
   herr_t status = 0;
   if (fi.kind == FieldKind::integer) {
-    status = H5Dread(dataset, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                     p.integer(f).data());
+    status = H5Dread(dataset, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.integer(f).data());
   } else if (vector) {
-    std::vector<double> buffer(3 * count);
+    const auto w = static_cast<std::size_t>(comps);
+    std::vector<double> buffer(w * count);
     status = H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data());
-    const auto v = p.vec(f);
-    for (std::size_t i = 0; i < count; ++i)
-      for (int c = 0; c < 3; ++c) v[c][i] = buffer[3 * i + c];
+    for (int c = 0; c < comps; ++c) {
+      const auto v = p.component(f, c);
+      for (std::size_t i = 0; i < count; ++i) v[i] = buffer[w * i + static_cast<std::size_t>(c)];
+    }
   } else {
     status = H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.real(f).data());
   }
   if (status < 0) throw InputError(name, where + " cannot be read");
   const double factor = units.to_si(fi.dimension);
-  if (factor != 1.0 && fi.kind != FieldKind::integer) {
-    const int comps = vector ? 3 : 1;
-    for (int c = 0; c < comps; ++c) {
-      auto values = vector ? p.vec(f)[c] : p.real(f);
-      for (double& x : values) x *= factor;
-    }
-  }
+  if (factor != 1.0 && fi.kind != FieldKind::integer)
+    for (int c = 0; c < comps; ++c)
+      for (double& x : p.component(f, c)) x *= factor;
   return true;
 }
 
@@ -377,8 +376,8 @@ Snapshot read_contents(hid_t file, const std::string& name, const ReadOptions& o
     H5O_info_t oinfo;
     H5Oget_info2(params, &oinfo, H5O_INFO_NUM_ATTRS);
     for (hsize_t k = 0; k < oinfo.num_attrs; ++k) {
-      Handle attr = detail::attribute_handle(
-          H5Aopen_by_idx(params, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
+      Handle attr = detail::attribute_handle(H5Aopen_by_idx(
+          params, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
       if (!attr.valid())
         attr = detail::attribute_handle(
             H5Aopen_by_idx(params, ".", H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
@@ -400,15 +399,15 @@ Snapshot read_contents(hid_t file, const std::string& name, const ReadOptions& o
   for (const auto& fi : all_fields()) {
     if (fi.field == Field::position) continue;
     const bool got = read_field(group, fi.field, s.particles, n, n_known, units, name);
-    if (!got &&
-        std::find(options.required.begin(), options.required.end(), fi.field) !=
-            options.required.end()) {
+    if (!got && std::find(options.required.begin(), options.required.end(), fi.field) !=
+                    options.required.end()) {
       std::string names = "/PartType0/" + std::string(fi.swift_name);
       if (!fi.ic_name.empty()) names += " (or " + std::string(fi.ic_name) + ")";
       throw InputError(name, "required dataset " + names + " is missing");
     }
   }
   if (options.validate) validate_particles(s.particles, name);
+  if (options.check) options.check(s.particles, name);
   return s;
 }
 
@@ -423,6 +422,14 @@ void check_signature(const std::string& bytes, const std::string& name) {
 
 }  // namespace
 
+Particles written_fields(const Particles& particles, const std::vector<Field>& excluded) {
+  Particles out = particles;
+  for (Field f : particles.fields())
+    if (!info(f).written || std::find(excluded.begin(), excluded.end(), f) != excluded.end())
+      out.release(f);
+  return out;
+}
+
 void validate_particles(const Particles& p, const std::string& where) {
   const std::size_t n = p.size();
   auto bad_value = [&](Field f, std::size_t i, double value, const char* what) {
@@ -435,9 +442,8 @@ void validate_particles(const Particles& p, const std::string& where) {
   for (Field f : p.fields()) {
     const FieldInfo& fi = info(f);
     if (fi.kind == FieldKind::integer) continue;
-    const int comps = fi.kind == FieldKind::vector3 ? 3 : 1;
-    for (int c = 0; c < comps; ++c) {
-      const auto values = comps == 3 ? p.vec(f)[c] : p.real(f);
+    for (int c = 0; c < component_count(fi.kind); ++c) {
+      const auto values = p.component(f, c);
       for (std::size_t i = 0; i < n; ++i)
         if (!std::isfinite(values[i])) bad_value(f, i, values[i], "is not finite");
     }
@@ -472,15 +478,6 @@ void validate_particles(const Particles& p, const std::string& where) {
                                   " at entries " + std::to_string(first - ids.begin()) + " and " +
                                   std::to_string(second - ids.begin()));
     }
-  }
-  if (p.has(Field::material_id)) {
-    const auto mat = p.integer(Field::material_id);
-    for (std::size_t i = 0; i < n; ++i)
-      if (!eos::is_known_material_id(mat[i]))
-        throw InputError(where, "/PartType0/MaterialIDs entry " + std::to_string(i) +
-                                    ": unknown material ID " + std::to_string(mat[i]) +
-                                    " (SWIFT numbering: 0 ideal gas, 100-104 Tillotson, "
-                                    "300-307 tables, 400-402 ANEOS, 900-909 custom)");
   }
 }
 

@@ -8,6 +8,7 @@
 // A path of "-" means standard output (write) or standard input (read), through HDF5
 // in-memory file images, so that programs chain in pipelines.
 #include <array>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,7 +18,7 @@
 namespace sph::io {
 
 struct SnapshotHeader {
-  double time = 0.0;                       ///< simulated time, s
+  double time = 0.0;                        ///< simulated time, s
   std::array<double, 3> box_size{0, 0, 0};  ///< periodic box, or the extent SWIFT should use
   bool periodic = false;
   int dimension = 3;
@@ -33,12 +34,14 @@ struct Snapshot {
 
 struct ReadOptions {
   /// Fields that must be present; a file without one is rejected, naming the dataset.
-  std::vector<Field> required{Field::position, Field::velocity, Field::mass,
-                              Field::smoothing_length, Field::internal_energy,
-                              Field::particle_id};
+  std::vector<Field> required{Field::position,         Field::velocity,        Field::mass,
+                              Field::smoothing_length, Field::internal_energy, Field::particle_id};
   /// Check every value (finite, positive masses and smoothing lengths, unique IDs, known
   /// material IDs). Only for trusted internal round trips may this be switched off.
   bool validate = true;
+  /// Checks above the file layer, called with the particles and the file's name after
+  /// `validate` (e.g. eos::check_material_ids: the file layer knows no materials).
+  std::function<void(const Particles&, const std::string&)> check;
 };
 
 /// Read a snapshot or IC file ("-" reads standard input). Throws InputError naming the file,
@@ -53,6 +56,11 @@ void write_snapshot(const std::string& path, const Snapshot& snapshot,
                     const std::vector<Field>& extra_fields = {},
                     const std::vector<Field>& excluded_fields = {});
 
+/// The particles as a snapshot file of them holds them: the fields write_snapshot writes
+/// (FieldInfo::written, less `excluded_fields`), the others released.
+Particles written_fields(const Particles& particles,
+                         const std::vector<Field>& excluded_fields = {});
+
 /// The bytes of the HDF5 file that write_snapshot would write (for streams and tests).
 std::string snapshot_to_bytes(const Snapshot& snapshot, const std::vector<Field>& extra_fields = {},
                               const std::vector<Field>& excluded_fields = {});
@@ -60,7 +68,8 @@ std::string snapshot_to_bytes(const Snapshot& snapshot, const std::vector<Field>
 Snapshot snapshot_from_bytes(const std::string& bytes, const std::string& name,
                              const ReadOptions& options = {});
 
-/// Check particle values as read_snapshot does; `where` names the source in messages.
+/// Check particle values as read_snapshot does (finite, positive masses and smoothing
+/// lengths, unique IDs); `where` names the source in messages.
 void validate_particles(const Particles& particles, const std::string& where);
 
 }  // namespace sph::io
