@@ -32,30 +32,6 @@ std::string num(double x) {
   return buf;
 }
 
-/// The temporary run folder, removed however relax_body leaves.
-struct WorkDir {
-  fs::path path;
-  bool owned = false;
-  explicit WorkDir(const std::string& requested) {
-    if (!requested.empty()) {
-      path = requested;
-      fs::create_directories(path);
-      return;
-    }
-    std::string pattern = (fs::temp_directory_path() / "icgen-relax-XXXXXX").string();
-    if (!mkdtemp(pattern.data()))
-      throw InputError("icgen body --relax", "cannot create a temporary folder " + pattern);
-    path = pattern;
-    owned = true;
-  }
-  ~WorkDir() {
-    std::error_code ec;
-    if (owned) fs::remove_all(path, ec);
-  }
-  WorkDir(const WorkDir&) = delete;
-  WorkDir& operator=(const WorkDir&) = delete;
-};
-
 std::array<double, 3> centre_of_mass(const Particles& p) {
   const auto x = p.vec(Field::position);
   const auto m = p.real(Field::mass);
@@ -94,8 +70,8 @@ Particles with_sph_density(const Particles& body, double eta, scene::DensityEsti
                            physics::DensityStats* stats) {
   Particles p = body;
   sort_by_morton(p);
-  for (Field f : {Field::grad_h, Field::velocity_divergence, Field::velocity_curl,
-                  Field::neighbour_count})
+  for (Field f :
+       {Field::grad_h, Field::velocity_divergence, Field::velocity_curl, Field::neighbour_count})
     p.require(f);
   tree::NeighbourSearch search;
   scene::HydroConfig cfg;
@@ -124,8 +100,8 @@ ShellQuality shell_density_quality(const Particles& p, const Profile& profile,
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double r = std::sqrt(std::pow(x.x[i] - c[0], 2) + std::pow(x.y[i] - c[1], 2) +
                                std::pow(x.z[i] - c[2], 2));
-    std::size_t s = static_cast<std::size_t>(std::upper_bound(outer.begin(), outer.end(), r) -
-                                             outer.begin());
+    std::size_t s =
+        static_cast<std::size_t>(std::upper_bound(outer.begin(), outer.end(), r) - outer.begin());
     s = std::min(s, ns - 1);
     // The particle's own layer: its material's (the shell's, if several layers share it).
     int layer = layout.shells[s].layer;
@@ -173,10 +149,42 @@ ShellQuality shell_density_quality(const Particles& p, const Profile& profile,
   return q;
 }
 
-BodyRun run_body_scene(const std::string& scene_text, const std::string& scene_name,
-                       const std::filesystem::path& dir, const Particles& body,
-                       const Profile& profile, bool progress, const std::string& program) {
-  const scene::Scene sc = scene::parse_scene(scene_text, scene_name, dir.string());
+scene::Scene body_scene(const BodySceneSpec& spec) {
+  scene::Scene sc;
+  sc.path = spec.name;
+  sc.directory = ".";
+  sc.run.t_end = spec.t_end;
+  sc.run.snapshot_every = spec.snapshot_every;
+  sc.run.checkpoint_every = 0;
+  scene::HydroConfig hydro;
+  hydro.kernel = kernels::KernelType::wendland_c2;
+  hydro.eta = spec.eta;
+  hydro.cfl = spec.cfl;
+  hydro.density_estimate = spec.density_estimate;
+  sc.hydro = hydro;
+  scene::ArtificialViscosityConfig av;
+  av.alpha = spec.av_alpha;
+  av.beta = spec.av_beta;
+  av.balsara = true;
+  sc.artificial_viscosity = av;
+  scene::GravityConfig g;
+  g.mode = "tree";
+  g.opening_angle = spec.opening_angle;
+  g.kernel_softening = true;
+  g.gravitational_constant = constants::G;
+  sc.self_gravity = g;
+  if (spec.damping_timescale > 0) {
+    scene::DampingConfig d;
+    d.timescale = spec.damping_timescale;
+    d.hold_internal_energy = true;
+    sc.damping = d;
+  }
+  return sc;
+}
+
+long run_body_scene(scene::Scene sc, const Particles& body, const Profile& profile, bool progress,
+                    const std::string& program, const std::string& work_dir,
+                    const std::function<void(const io::Snapshot&)>& on_output) {
   io::Snapshot initial;
   initial.particles = body;
   const double box = 4.0 * profile.radius;
@@ -185,15 +193,13 @@ BodyRun run_body_scene(const std::string& scene_text, const std::string& scene_n
   integrator::RunOptions ro;
   ro.progress = progress;
   ro.program = program;
-  BodyRun run;
-  run.steps = integrator::run_scene(sc, std::move(initial), ro).steps;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string n = e.path().filename().string();
-    if (n.rfind("snapshot_", 0) == 0 && e.path().extension() == ".h5")
-      run.snapshots.push_back(e.path());
+  ro.on_output = on_output;
+  ro.write_files = !work_dir.empty();
+  if (ro.write_files) {
+    fs::create_directories(work_dir);
+    sc.run.output_dir = work_dir;
   }
-  std::sort(run.snapshots.begin(), run.snapshots.end());
-  return run;
+  return integrator::run_scene(sc, std::move(initial), ro).steps;
 }
 
 RelaxReport relax_body(Particles& body, const Profile& profile, const BodyLayout& layout,
@@ -214,35 +220,20 @@ RelaxReport relax_body(Particles& body, const Profile& profile, const BodyLayout
   rep.before = shell_density_quality(with_sph_density(body, o.eta, o.density_estimate), profile,
                                      layout, o.density_criterion, gamma);
 
-  WorkDir dir(o.work_dir);
-  std::ostringstream t;
-  t << "[run]\n"
-    << "t_end = " << num(rep.relax_time) << "\n"
-    << "output_dir = \"" << dir.path.string() << "\"\n"
-    << "snapshot_every = " << num(rep.t_dyn) << "\n"
-    << "checkpoint_every = 0.0\n"
-    << "[hydro]\nkernel = \"wendland_c2\"\neta = " << num(o.eta) << "\ncfl = " << num(o.cfl)
-    << "\ndensity_estimate = \"" << scene::density_estimate_name(o.density_estimate) << "\"\n"
-    << "[artificial_viscosity]\nalpha = " << num(o.av_alpha) << "\nbeta = " << num(o.av_beta)
-    << "\nbalsara = true\n"
-    << "[self_gravity]\nmode = \"tree\"\nopening_angle = " << num(o.opening_angle)
-    << "\nsoftening = \"kernel\"\ngravitational_constant = " << num(G) << "\n"
-    << "[damping]\ntimescale = " << num(rep.damping_timescale) << "\nhold_internal_energy = true\n";
-  const BodyRun run = run_body_scene(t.str(), "icgen body --relax (built-in scene)", dir.path,
-                                     body, profile, o.progress, "icgen relax");
-  rep.steps = run.steps;
-  rep.particle_steps = static_cast<double>(run.steps) * static_cast<double>(body.size());
-  const std::vector<fs::path>& snaps = run.snapshots;
-  if (snaps.empty())
-    throw NumericalError("icgen body --relax: the settling run wrote no snapshot in " +
-                         dir.path.string());
+  BodySceneSpec spec =
+      body_scene_spec(o, "icgen body --relax (built-in scene)", rep.relax_time, rep.t_dyn);
+  spec.damping_timescale = rep.damping_timescale;
+  // The RMS speed after each t_dyn (the snapshots after the initial one), and the last state.
   io::Snapshot last;
-  for (std::size_t k = 1; k < snaps.size(); ++k) {
-    io::Snapshot s = io::read_snapshot(snaps[k].string());
-    rep.rms_history.push_back(rms_speed(s.particles) / rep.v_esc);
-    if (k + 1 == snaps.size()) last = std::move(s);
-  }
-  if (snaps.size() == 1) last = io::read_snapshot(snaps[0].string());
+  long outputs = 0;
+  rep.steps = run_body_scene(body_scene(spec), body, profile, o.progress, "icgen relax", o.work_dir,
+                             [&](const io::Snapshot& s) {
+                               if (outputs++ > 0)
+                                 rep.rms_history.push_back(rms_speed(s.particles) / rep.v_esc);
+                               last = s;
+                             });
+  rep.particle_steps = static_cast<double>(rep.steps) * static_cast<double>(body.size());
+  if (outputs == 0) throw NumericalError("icgen body --relax: the settling run gave no snapshot");
   rep.rms_speed = rms_speed(last.particles);
   rep.sound_speed = mean_sound_speed(last.particles);
   rep.after = shell_density_quality(last.particles, profile, layout, o.density_criterion, gamma);
@@ -276,8 +267,8 @@ std::string format_relax_report(const RelaxReport& r, const RelaxOptions& o) {
   std::snprintf(b, sizeof b,
                 "icgen: relax: settled %.3g t_dyn (t_dyn = %.4g s, %.4g s) with damping tau = "
                 "%.3g t_dyn, u held; %ld steps, %.4g particle-steps, %.2f s wall\n",
-                o.relax_time, r.t_dyn, r.relax_time, o.damping_timescale, r.steps,
-                r.particle_steps, r.wall_seconds);
+                o.relax_time, r.t_dyn, r.relax_time, o.damping_timescale, r.steps, r.particle_steps,
+                r.wall_seconds);
   s += b;
   std::string hist;
   for (double h : r.rms_history) {
@@ -287,8 +278,8 @@ std::string format_relax_report(const RelaxReport& r, const RelaxOptions& o) {
   std::snprintf(b, sizeof b,
                 "icgen: relax: RMS speed / v_esc = %.3e (v_esc = %.4g km/s; criterion < %.3g: "
                 "%s); after each t_dyn: %s\n",
-                r.rms_over_vesc(), r.v_esc / 1e3, o.rms_criterion,
-                r.rms_met ? "met" : "NOT met", hist.c_str());
+                r.rms_over_vesc(), r.v_esc / 1e3, o.rms_criterion, r.rms_met ? "met" : "NOT met",
+                hist.c_str());
   s += b;
   if (r.sound_speed > 0) {
     std::snprintf(b, sizeof b,

@@ -42,39 +42,41 @@
 //    default; the report also gives the standard kernel sum on the same particles.
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "sph/core/particles.hpp"
 #include "sph/icgen/body.hpp"
 #include "sph/icgen/profile.hpp"
+#include "sph/io/snapshot.hpp"
 #include "sph/physics/hydro/density.hpp"
 #include "sph/scene/scene.hpp"
 
 namespace sph::icgen {
 
 struct RelaxOptions {
-  double relax_time = 8.0;        ///< in dynamical times t_dyn = sqrt(R^3 / (G M))
-  double damping_timescale = 0.5; ///< tau, in t_dyn
-  double eta = 1.487;             ///< h = eta (m / rho)^(1/3), as placed
-  double cfl = 0.2;               ///< SWIFT's planetary settling value (VALIDATION.md)
+  double relax_time = 8.0;               ///< in dynamical times t_dyn = sqrt(R^3 / (G M))
+  double damping_timescale = 0.5;        ///< tau, in t_dyn
+  double eta = 1.487;                    ///< h = eta (m / rho)^(1/3), as placed
+  double cfl = 0.2;                      ///< SWIFT's planetary settling value (VALIDATION.md)
   double av_alpha = 1.0, av_beta = 2.0;  ///< Monaghan (1992), Balsara on (sphrun's defaults)
   double opening_angle = 0.5;
-  double rms_criterion = 0.01;     ///< RMS speed / v_esc
-  double density_criterion = 0.01; ///< |mean SPH density / profile - 1| per shell
+  double rms_criterion = 0.01;      ///< RMS speed / v_esc
+  double density_criterion = 0.01;  ///< |mean SPH density / profile - 1| per shell
   /// [hydro] density_estimate of the settling run (interface.hpp).
   scene::DensityEstimate density_estimate = scene::DensityEstimate::interface;
-  bool progress = true;            ///< sphrun-style progress lines on standard error
-  std::string work_dir;            ///< empty: a fresh folder under the system's temp path
+  bool progress = true;  ///< sphrun-style progress lines on standard error
+  std::string work_dir;  ///< empty: a fresh folder under the system's temp path
 };
 
 struct ShellQuality {
-  std::size_t shells_checked = 0;   ///< every shell holding particles, but the outermost
-  std::size_t shells_within = 0;    ///< of those, mean SPH density within the criterion
-  std::size_t interior_checked = 0; ///< shells farther than one kernel support H from the
-  std::size_t interior_within = 0;  ///< surface and every layer boundary
-  double worst_error = 0;           ///< signed mean density error of the worst shell
-  double worst_radius = 0;          ///< its particles' radius, m
+  std::size_t shells_checked = 0;    ///< every shell holding particles, but the outermost
+  std::size_t shells_within = 0;     ///< of those, mean SPH density within the criterion
+  std::size_t interior_checked = 0;  ///< shells farther than one kernel support H from the
+  std::size_t interior_within = 0;   ///< surface and every layer boundary
+  double worst_error = 0;            ///< signed mean density error of the worst shell
+  double worst_radius = 0;           ///< its particles' radius, m
   int worst_layer = 0;
   /// Per checked shell, innermost first: its particles' mean radius (m), layer, signed error,
   /// number of particles.
@@ -93,13 +95,13 @@ struct ShellQuality {
 };
 
 struct RelaxReport {
-  double t_dyn = 0, v_esc = 0;         ///< s, m/s
-  double relax_time = 0;               ///< simulated, s
-  double damping_timescale = 0;        ///< s
-  double rms_speed = 0;                ///< m/s, at the end of settling (before zeroing)
-  double sound_speed = 0;  ///< m/s, mass-weighted mean at the end of settling (0: not known)
-  std::vector<double> rms_history;     ///< RMS speed / v_esc after each t_dyn of settling
-  ShellQuality before, after;          ///< placed and relaxed, with the settling run's estimate
+  double t_dyn = 0, v_esc = 0;   ///< s, m/s
+  double relax_time = 0;         ///< simulated, s
+  double damping_timescale = 0;  ///< s
+  double rms_speed = 0;          ///< m/s, at the end of settling (before zeroing)
+  double sound_speed = 0;        ///< m/s, mass-weighted mean at the end of settling (0: not known)
+  std::vector<double> rms_history;  ///< RMS speed / v_esc after each t_dyn of settling
+  ShellQuality before, after;       ///< placed and relaxed, with the settling run's estimate
   /// Relaxed, with the standard kernel sum rho = sum_j m_j W_ij on the same particles (equal to
   /// `after` when the run used the standard estimate).
   ShellQuality after_standard_sum;
@@ -119,8 +121,7 @@ Particles with_sph_density(const Particles& body, double eta, scene::DensityEsti
 /// Mean SPH density per shell of `layout` against the profile. `p` must hold positions,
 /// densities (SPH ones) and material IDs; radii are taken about the centre of mass.
 ShellQuality shell_density_quality(const Particles& p, const Profile& profile,
-                                   const BodyLayout& layout, double criterion,
-                                   double kernel_gamma);
+                                   const BodyLayout& layout, double criterion, double kernel_gamma);
 
 /// Settle `body` (as place_body made it) in place. Throws what run_scene throws (after removing
 /// the temporary folder).
@@ -131,15 +132,41 @@ RelaxReport relax_body(Particles& body, const Profile& profile, const BodyLayout
 /// relaxed per-shell errors.
 std::string format_relax_report(const RelaxReport& report, const RelaxOptions& options);
 
-/// Run a scene given as TOML text on `body` (box 4 R of `profile`), writing into `dir`;
-/// returns the number of steps and the run's snapshot paths in order. Shared by relax_body and
-/// evolve_static (relax_static.hpp).
-struct BodyRun {
-  long steps = 0;
-  std::vector<std::filesystem::path> snapshots;
+/// The scene a body is settled or checked with, typed (no TOML text): hydro (Wendland C2 with
+/// `density_estimate`), artificial viscosity with Balsara's switch, tree self-gravity with
+/// kernel softening, and with damping_timescale > 0 velocity damping with u held.
+struct BodySceneSpec {
+  std::string name;                      ///< for messages
+  double t_end = 0, snapshot_every = 0;  ///< s
+  double eta = 1.487, cfl = 0.2, av_alpha = 1.0, av_beta = 2.0, opening_angle = 0.5;
+  scene::DensityEstimate density_estimate = scene::DensityEstimate::interface;
+  double damping_timescale = 0;  ///< s; 0: no [damping]
 };
-BodyRun run_body_scene(const std::string& scene_text, const std::string& scene_name,
-                       const std::filesystem::path& dir, const Particles& body,
-                       const Profile& profile, bool progress, const std::string& program);
+scene::Scene body_scene(const BodySceneSpec& spec);
+
+/// The numerical choices of `options` (RelaxOptions or StaticOptions: eta, cfl, av_alpha,
+/// av_beta, opening_angle, density_estimate) in a spec named `name`.
+template <class Options>
+BodySceneSpec body_scene_spec(const Options& options, const std::string& name, double t_end,
+                              double snapshot_every) {
+  BodySceneSpec spec;
+  spec.name = name;
+  spec.t_end = t_end;
+  spec.snapshot_every = snapshot_every;
+  spec.eta = options.eta;
+  spec.cfl = options.cfl;
+  spec.av_alpha = options.av_alpha;
+  spec.av_beta = options.av_beta;
+  spec.opening_angle = options.opening_angle;
+  spec.density_estimate = options.density_estimate;
+  return spec;
+}
+
+/// Run `scene` on `body` (box 4 R of `profile`) in memory: `on_output` gets each snapshot (as
+/// its file would hold it, t = 0 first). With a `work_dir` the run also writes its files
+/// there. Returns the number of steps. Shared by relax_body and evolve_static.
+long run_body_scene(scene::Scene scene, const Particles& body, const Profile& profile,
+                    bool progress, const std::string& program, const std::string& work_dir,
+                    const std::function<void(const io::Snapshot&)>& on_output);
 
 }  // namespace sph::icgen

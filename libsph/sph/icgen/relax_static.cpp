@@ -1,21 +1,20 @@
 // The static-planet check (relax_static.hpp).
 #include "sph/icgen/relax_static.hpp"
 
-#include "sph/icgen/relax.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <system_error>
-#include <cstdint>
 #include <utility>
 
 #include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
+#include "sph/icgen/relax.hpp"
 #include "sph/integrator/simulation.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/scene/scene.hpp"
@@ -24,12 +23,6 @@ namespace sph::icgen {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string num(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17e", x);
-  return buf;
-}
 
 struct Centre {
   double x[3] = {0, 0, 0}, v[3] = {0, 0, 0}, m = 0;
@@ -102,8 +95,7 @@ StaticSample static_sample(const Particles& p, const Profile& profile, double r9
   return s;
 }
 
-StaticReport evolve_static(const Particles& body, const Profile& profile,
-                           const StaticOptions& o) {
+StaticReport evolve_static(const Particles& body, const Profile& profile, const StaticOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   StaticReport rep;
   const double G = constants::G;
@@ -112,50 +104,23 @@ StaticReport evolve_static(const Particles& body, const Profile& profile,
   rep.boundary_radius = profile.layer_radii.empty() ? 0 : profile.layer_radii[0];
   rep.r90_initial = radius_containing(body, 0.9);
 
-  fs::path dir = o.work_dir;
-  bool owned = false;
-  if (dir.empty()) {
-    std::string pattern = (fs::temp_directory_path() / "static-planet-XXXXXX").string();
-    if (!mkdtemp(pattern.data()))
-      throw InputError("evolve_static", "cannot create a temporary folder " + pattern);
-    dir = pattern;
-    owned = true;
-  }
-  struct Cleanup {
-    fs::path d;
-    bool owned;
-    ~Cleanup() {
-      std::error_code ec;
-      if (owned) fs::remove_all(d, ec);
-    }
-  } cleanup{dir, owned};
-
-  std::ostringstream t;
-  t << "[run]\nt_end = " << num(o.duration * rep.t_dyn) << "\noutput_dir = \"" << dir.string()
-    << "\"\nsnapshot_every = " << num(o.snapshot_every * rep.t_dyn) << "\ncheckpoint_every = 0.0\n"
-    << "[hydro]\nkernel = \"wendland_c2\"\neta = " << num(o.eta) << "\ncfl = " << num(o.cfl)
-    << "\ndensity_estimate = \"" << scene::density_estimate_name(o.density_estimate) << "\""
-    << "\n[artificial_viscosity]\nalpha = " << num(o.av_alpha) << "\nbeta = " << num(o.av_beta)
-    << "\nbalsara = true\n"
-    << "[self_gravity]\nmode = \"tree\"\nopening_angle = " << num(o.opening_angle)
-    << "\nsoftening = \"kernel\"\ngravitational_constant = " << num(G) << "\n";
-  const BodyRun run = run_body_scene(t.str(), "static planet (built-in scene)", dir, body,
-                                     profile, o.progress, "static planet");
-  rep.steps = run.steps;
-  const std::vector<fs::path>& snaps = run.snapshots;
-  for (const auto& path : snaps) {
-    const io::Snapshot s = io::read_snapshot(path.string());
-    StaticSample x = static_sample(s.particles, profile, rep.r90_initial);
-    x.time = s.header.time / rep.t_dyn;
-    rep.samples.push_back(x);
-    if (x.time > 0) {
-      rep.max_rms_over_vesc = std::max(rep.max_rms_over_vesc, x.rms_over_vesc);
-      rep.max_r90_deviation = std::max(rep.max_r90_deviation, std::abs(x.r90_ratio - 1));
-      rep.max_inner_beyond = std::max(rep.max_inner_beyond, x.inner_beyond);
-      rep.max_outer_inside = std::max(rep.max_outer_inside, x.outer_inside);
-    }
-  }
-  rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const BodySceneSpec spec = body_scene_spec(o, "static planet (built-in scene)",
+                                             o.duration * rep.t_dyn, o.snapshot_every * rep.t_dyn);
+  rep.steps = run_body_scene(
+      body_scene(spec), body, profile, o.progress, "static planet", o.work_dir,
+      [&](const io::Snapshot& s) {
+        StaticSample x = static_sample(s.particles, profile, rep.r90_initial);
+        x.time = s.header.time / rep.t_dyn;
+        rep.samples.push_back(x);
+        if (x.time > 0) {
+          rep.max_rms_over_vesc = std::max(rep.max_rms_over_vesc, x.rms_over_vesc);
+          rep.max_r90_deviation = std::max(rep.max_r90_deviation, std::abs(x.r90_ratio - 1));
+          rep.max_inner_beyond = std::max(rep.max_inner_beyond, x.inner_beyond);
+          rep.max_outer_inside = std::max(rep.max_outer_inside, x.outer_inside);
+        }
+      });
+  rep.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return rep;
 }
 

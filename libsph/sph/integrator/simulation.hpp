@@ -21,9 +21,14 @@
 namespace sph::integrator {
 
 struct RunOptions {
-  bool progress = true;       ///< progress lines on standard error
-  std::string resume_dir;     ///< resume from resume_dir/checkpoint.h5
+  bool progress = true;    ///< progress lines on standard error
+  std::string resume_dir;  ///< resume from resume_dir/checkpoint.h5
   std::string program = "sphrun";
+  /// Called with each snapshot as its file holds it (the written fields), at every output
+  /// time: a run in memory reads its results here (icgen body --relax, tests).
+  std::function<void(const io::Snapshot&)> on_output;
+  /// false: in memory, no file at all (no folder, snapshots, diagnostics.tsv, checkpoints).
+  bool write_files = true;
 };
 
 struct RunSummary {

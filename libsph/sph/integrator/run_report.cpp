@@ -1,0 +1,62 @@
+#include "sph/integrator/run_report.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "sph/integrator/progress.hpp"
+
+namespace sph::integrator {
+namespace {
+
+std::string fmt(const char* f, double x) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, x);
+  return b;
+}
+
+}  // namespace
+
+void print_progress(const std::string& program, double time, double t_start, double t_end,
+                    double wall, long steps_this_run, long step, std::size_t particles) {
+  const Progress e = estimate_progress(time, t_start, t_end, wall, steps_this_run);
+  std::fprintf(stderr,
+               "%s: %5.1f%%  t = %.4g s  step %ld  %.2f steps/s  %.3g updates/s  ETA %.0f s\n",
+               program.c_str(), e.percent, time, step, e.steps_per_second,
+               e.steps_per_second * static_cast<double>(particles), e.eta_seconds);
+}
+
+void print_run_summary(const std::string& program, const RunSummary& s, const PhaseTimer& timer,
+                       const GravityTotals* gravity) {
+  std::fprintf(stderr,
+               "%s: done: %ld steps to t = %.6g s in %.2f s wall, %.3g particle-updates/s\n",
+               program.c_str(), s.steps, s.time, s.wall_seconds, s.updates_per_second);
+  std::fprintf(stderr,
+               "%s: conservation: energy %.3e, momentum %.3e, angular momentum %.3e (relative)\n",
+               program.c_str(), s.energy_drift, s.momentum_drift, s.angular_momentum_drift);
+  std::string phases;
+  double total = 0;
+  for (double x : timer.total()) total += x;
+  for (std::size_t k = 0; k < phase_count; ++k)
+    if (timer.total()[k] > 0)
+      phases += " " + std::string(phase_names[k]) + " " + fmt("%.2f", timer.total()[k]) + "s (" +
+                fmt("%.0f", 100 * timer.total()[k] / std::max(total, 1e-300)) + "%)";
+  std::fprintf(stderr, "%s: wall time by phase:%s\n", program.c_str(), phases.c_str());
+  if (gravity && gravity->calls > 0) {
+    const double per_call = 1.0 / static_cast<double>(gravity->calls);
+    std::fprintf(stderr,
+                 "%s: gravity: moments and groups %.2fs, grad-h terms %.2fs, walk %.2fs; per "
+                 "step %.3g particle and %.3g multipole interactions\n",
+                 program.c_str(), gravity->seconds_tree, gravity->seconds_grad_h,
+                 gravity->seconds_walk, gravity->particle_interactions * per_call,
+                 gravity->multipole_interactions * per_call);
+  }
+  std::string limits;
+  for (std::size_t k = 0; k < step_limit_count; ++k)
+    if (s.steps_limited_by[k] > 0)
+      limits +=
+          " " + std::string(step_limit_names[k]) + " " + std::to_string(s.steps_limited_by[k]);
+  if (!limits.empty())
+    std::fprintf(stderr, "%s: steps set by:%s\n", program.c_str(), limits.c_str());
+}
+
+}  // namespace sph::integrator

@@ -1,0 +1,227 @@
+#include "sph/integrator/step_recipe.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "sph/core/error.hpp"
+#include "sph/core/sfc.hpp"
+#include "sph/kernels/kernel_type.hpp"
+#include "sph/physics/damping/damping.hpp"
+#include "sph/physics/hydro/equation_of_state.hpp"
+#include "sph/physics/hydro/forces.hpp"
+
+namespace sph::integrator {
+namespace {
+
+// The fields each effect reads or writes, allocated once at set-up (an effect left out
+// allocates nothing). The leapfrog's half-step copies are declared by the field table.
+constexpr std::array base_fields{Field::position, Field::velocity, Field::mass, Field::acceleration,
+                                 Field::velocity_half};
+constexpr std::array hydro_fields{Field::smoothing_length,
+                                  Field::internal_energy,
+                                  Field::material_id,
+                                  Field::density,
+                                  Field::pressure,
+                                  Field::sound_speed,
+                                  Field::internal_energy_rate,
+                                  Field::grad_h,
+                                  Field::velocity_divergence,
+                                  Field::velocity_curl,
+                                  Field::signal_velocity,
+                                  Field::neighbour_count,
+                                  Field::internal_energy_half};
+constexpr std::array gravity_fields{Field::potential};
+
+template <std::size_t N>
+void require(Particles& p, const std::array<Field, N>& fields) {
+  for (Field f : fields) p.require(f);
+}
+
+eos::Materials configure_materials(const scene::Scene& scene, const Particles& p) {
+  eos::Materials materials = eos::Materials::with_builtins();
+  for (const auto& [id, keys] : scene.materials)
+    materials.configure(id, keys, scene.path + " [materials." + std::to_string(id) + "]",
+                        scene.directory);
+  materials.require(p.integer(Field::material_id), "initial conditions");
+  return materials;
+}
+
+}  // namespace
+
+tree::Boundary boundary_of(const scene::Scene& s) {
+  tree::Boundary b;
+  if (!s.box) return b;
+  for (int c = 0; c < 3; ++c) {
+    const double L = s.box->periodic[static_cast<std::size_t>(c)];
+    b.periodic[c] = L > 0;
+    b.length[c] = L;
+    b.lo[c] = 0;
+  }
+  return b;
+}
+
+StepRecipe::StepRecipe(const scene::Scene& scene, Particles& p)
+    : scene_(scene), boundary_(boundary_of(scene)), search_(boundary_) {
+  require(p, base_fields);
+  if (!p.has(Field::particle_id)) {
+    p.require(Field::particle_id);
+    auto id = p.integer(Field::particle_id);
+    for (std::size_t i = 0; i < id.size(); ++i) id[i] = static_cast<std::int64_t>(i + 1);
+  }
+  if (scene_.hydro) {
+    require(p, hydro_fields);
+    materials_ = configure_materials(scene_, p);
+  }
+  if (scene_.self_gravity) {
+    require(p, gravity_fields);
+    self_gravity_.emplace(*scene_.self_gravity, scene_.hydro, scene_.run.dimension, p, scene_.path);
+  }
+  search_.share_tree(&tree_);
+}
+
+std::vector<Field> StepRecipe::evolved() const {
+  std::vector<Field> e{Field::position, Field::velocity};
+  if (scene_.hydro) e.push_back(Field::internal_energy);
+  return e;
+}
+
+// ---- the recipe ------------------------------------------------------------------------
+
+void StepRecipe::derivatives(Particles& p, long step, double time, PhaseTimer& timer) {
+  const bool relative = self_gravity_ && self_gravity_->relative_criterion() && step > 0;
+  sort_and_build_tree(p, relative, timer);
+  if (scene_.hydro) {
+    {
+      auto t = timer.time(Phase::density);
+      density(p, step, time);
+    }
+    {
+      auto t = timer.time(Phase::eos);
+      physics::update_equation_of_state(p, materials_, scene_.run.track_peak_pressure);
+    }
+    {
+      auto t = timer.time(Phase::forces);
+      forces(p);
+    }
+  } else {
+    auto a = p.vec(Field::acceleration);
+    for (int c = 0; c < 3; ++c) std::fill(a[c].begin(), a[c].end(), 0.0);
+  }
+  if (self_gravity_) {
+    auto t = timer.time(Phase::gravity);
+    gravity(p, relative);
+  }
+  if (scene_.damping) {
+    auto t = timer.time(Phase::integrate);
+    physics::apply_damping(p, *scene_.damping);
+  }
+}
+
+// ---- the stages ------------------------------------------------------------------------
+
+void StepRecipe::sort_and_build_tree(Particles& p, bool keep_previous_acceleration,
+                                     PhaseTimer& timer) {
+  // The relative opening criterion needs last step's total acceleration: it is still in the
+  // acceleration field here; keep a copy that follows the Morton sort.
+  if (keep_previous_acceleration) {
+    const auto a = std::as_const(p).vec(Field::acceleration);
+    prev_x_.assign(a.x.begin(), a.x.end());
+    prev_y_.assign(a.y.begin(), a.y.end());
+    prev_z_.assign(a.z.begin(), a.z.end());
+  }
+  const bool tree_gravity =
+      self_gravity_ && self_gravity_->solver().mode == gravity::GravityMode::tree;
+  if (!scene_.hydro && !tree_gravity) return;
+  {
+    auto t = timer.time(Phase::sort);
+    const auto order = sort_by_morton(p, &keys_);
+    if (keep_previous_acceleration)
+      for (auto* v : {&prev_x_, &prev_y_, &prev_z_}) {
+        std::vector<double> sorted(order.size());
+        for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = (*v)[order[i]];
+        v->swap(sorted);
+      }
+  }
+  auto t = timer.time(Phase::tree);
+  // Radii are each stage's own (supports of the SPH loops, softening reach of gravity).
+  tree_.build(std::as_const(p).vec(Field::position), keys_, {}, 1.0, search_.leaf_size());
+}
+
+void StepRecipe::density(Particles& p, long step, double time) {
+  try {
+    density_stats_ = physics::compute_density(p, search_, *scene_.hydro, scene_.run.dimension);
+  } catch (const NumericalError& e) {
+    std::ostringstream m;
+    m << e.what() << " at step " << step << ", t = " << time << " s";
+    throw NumericalError(m.str());
+  }
+}
+
+void StepRecipe::forces(Particles& p) {
+  physics::ForceConfig fc;
+  fc.hydro = &*scene_.hydro;
+  fc.viscosity = scene_.artificial_viscosity ? &*scene_.artificial_viscosity : nullptr;
+  fc.conductivity = scene_.artificial_conductivity ? &*scene_.artificial_conductivity : nullptr;
+  fc.dimension = scene_.run.dimension;
+  physics::compute_hydro_forces(p, search_, fc);
+}
+
+void StepRecipe::gravity(Particles& p, bool relative) {
+  const gravity::GravityResult r = self_gravity_->apply(
+      p, relative ? ConstVec3Span{prev_x_, prev_y_, prev_z_} : ConstVec3Span{}, &tree_);
+  gravity_totals_.seconds_tree += r.seconds_tree;
+  gravity_totals_.seconds_grad_h += r.seconds_grad_h;
+  gravity_totals_.seconds_walk += r.seconds_walk;
+  gravity_totals_.particle_interactions += static_cast<double>(r.particle_interactions);
+  gravity_totals_.multipole_interactions += static_cast<double>(r.multipole_interactions);
+  ++gravity_totals_.calls;
+}
+
+// ---- the time step ---------------------------------------------------------------------
+
+TimeStepCriteria StepRecipe::criteria(const Particles& p) const {
+  TimeStepCriteria crit;
+  if (!scene_.hydro) return crit;
+  crit.cfl = scene_.hydro->cfl;
+  crit.accel_factor = scene_.hydro->accel_factor;
+  crit.u_change = scene_.hydro->u_change;
+  crit.kernel_gamma = kernels::kernel_gamma(scene_.hydro->kernel, scene_.run.dimension);
+  // u_floor = 1e-3 of the mass-weighted mean u (serial sum: thread-count independent).
+  crit.u_floor = 1e-3 * mass_weighted_mean(p, Field::internal_energy);
+  return crit;
+}
+
+std::pair<double, StepLimit> StepRecipe::time_step(const Particles& p, double fallback) const {
+  const CriterionSteps c = global_criteria(p, criteria(p), scene_.hydro.has_value());
+  double dt = c.cfl;
+  StepLimit limit = StepLimit::cfl;
+  auto take = [&](double d, StepLimit why) {
+    if (d < dt) dt = d, limit = why;
+  };
+  take(c.acceleration, StepLimit::acceleration);
+  take(c.energy, StepLimit::energy);
+  if (self_gravity_) take(self_gravity_->time_step(), StepLimit::gravity);
+  take(scene_.run.dt_max, StepLimit::dt_max);
+  if (!std::isfinite(dt)) {
+    dt = fallback;
+    limit = StepLimit::output;
+  }
+  return {dt, limit};
+}
+
+std::size_t StepRecipe::limiting_particle(const Particles& p) const {
+  return argmin_time_step(p, criteria(p), scene_.hydro.has_value());
+}
+
+double StepRecipe::gravity_time_step() const {
+  return self_gravity_ ? self_gravity_->time_step() : std::numeric_limits<double>::infinity();
+}
+
+void StepRecipe::restore_gravity_time_step(double dt) {
+  if (self_gravity_) self_gravity_->restore_time_step(dt);
+}
+
+}  // namespace sph::integrator

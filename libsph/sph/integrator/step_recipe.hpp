@@ -1,0 +1,76 @@
+#pragma once
+// The derivatives of one step, stage by stage, each only if the scene names its effect:
+//
+//   sort (Morton, keys once) -> tree (one octree, shared by every stage below)
+//   -> density and h -> EOS -> hydro forces -> self-gravity -> damping
+//
+// and the global time step from the criteria they leave behind. The recipe owns the step's
+// tree: the SPH loops walk it with their own groups and supports, gravity refreshes its radii
+// and takes its multipoles from it. Each stage is timed into its phase (diagnostics.tsv).
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "sph/core/particles.hpp"
+#include "sph/core/phase_timer.hpp"
+#include "sph/eos/materials.hpp"
+#include "sph/integrator/run_report.hpp"
+#include "sph/integrator/time_step.hpp"
+#include "sph/physics/gravity/self_gravity.hpp"
+#include "sph/physics/hydro/density.hpp"
+#include "sph/scene/scene.hpp"
+#include "sph/tree/boundary.hpp"
+#include "sph/tree/neighbour_search.hpp"
+#include "sph/tree/octree.hpp"
+
+namespace sph::integrator {
+
+/// The periodic box of a scene (open without [box]).
+tree::Boundary boundary_of(const scene::Scene& scene);
+
+class StepRecipe {
+ public:
+  /// Allocates the fields the scene's effects need on `p`, configures the materials and
+  /// gravity. Throws InputError for materials or gravity the particles cannot run with.
+  StepRecipe(const scene::Scene& scene, Particles& p);
+
+  /// Every rate at the current positions and velocities (acceleration, internal_energy_rate,
+  /// potential, ...). Re-sorts `p` along the Morton curve. Throws NumericalError (naming the
+  /// particle, `step` and `time`) when the density loop fails.
+  void derivatives(Particles& p, long step, double time, PhaseTimer& timer);
+
+  /// The global step and what set it (the smallest criterion; ties go to the first in
+  /// StepLimit); `to_end` is the fallback when no criterion applies.
+  std::pair<double, StepLimit> time_step(const Particles& p, double fallback) const;
+  /// The particle that sets the particle criteria.
+  std::size_t limiting_particle(const Particles& p) const;
+
+  /// The evolved values whose rates the scene's stages set (for the leapfrog).
+  std::vector<Field> evolved() const;
+  const tree::Boundary& boundary() const { return boundary_; }
+  /// Gravity's own split of its time and its interactions, over the run.
+  const GravityTotals& gravity_totals() const { return gravity_totals_; }
+  /// Gravity's time-step criterion, kept across a checkpoint.
+  double gravity_time_step() const;
+  void restore_gravity_time_step(double dt);
+
+ private:
+  void sort_and_build_tree(Particles& p, bool keep_previous_acceleration, PhaseTimer& timer);
+  void density(Particles& p, long step, double time);
+  void forces(Particles& p);
+  void gravity(Particles& p, bool relative);
+  TimeStepCriteria criteria(const Particles& p) const;
+
+  const scene::Scene& scene_;
+  tree::Boundary boundary_;
+  tree::Octree tree_;
+  std::vector<std::uint64_t> keys_;
+  tree::NeighbourSearch search_;
+  eos::Materials materials_;
+  std::optional<physics::SelfGravity> self_gravity_;
+  physics::DensityStats density_stats_;
+  std::vector<double> prev_x_, prev_y_, prev_z_;  // last step's acceleration (relative criterion)
+  GravityTotals gravity_totals_;
+};
+
+}  // namespace sph::integrator

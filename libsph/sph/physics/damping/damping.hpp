@@ -1,0 +1,13 @@
+#pragma once
+// Velocity damping for settling bodies (icgen body --relax): dv/dt -= v / timescale, and
+// optionally du/dt = 0 so that viscous heating does not puff a settling body up (issue 6).
+#include "sph/core/particles.hpp"
+#include "sph/scene/scene.hpp"
+
+namespace sph::physics {
+
+/// Adds -v/timescale to acceleration; with hold_internal_energy sets internal_energy_rate to 0
+/// (when the particles carry it).
+void apply_damping(Particles& p, const scene::DampingConfig& config);
+
+}  // namespace sph::physics

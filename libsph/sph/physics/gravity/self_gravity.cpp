@@ -1,0 +1,74 @@
+#include "sph/physics/gravity/self_gravity.hpp"
+
+#include <limits>
+#include <utility>
+
+#include "sph/core/error.hpp"
+
+namespace sph::physics {
+
+SelfGravity::SelfGravity(const scene::GravityConfig& g,
+                         const std::optional<scene::HydroConfig>& hydro, int dimension,
+                         const Particles& p, const std::string& scene_path)
+    : time_step_factor_(g.time_step_factor),
+      kernel_(hydro ? hydro->kernel : kernels::KernelType::wendland_c2),
+      dimension_(dimension),
+      time_step_(std::numeric_limits<double>::infinity()) {
+  solver_.mode = g.mode == "direct" ? gravity::GravityMode::direct : gravity::GravityMode::tree;
+  solver_.theta = g.opening_angle;
+  solver_.relative_alpha = g.relative_criterion;
+  solver_.G = g.gravitational_constant;
+  if (!g.kernel_softening) {
+    solver_.softening = gravity::SofteningKind::fixed;
+    solver_.epsilon = g.fixed_softening;
+  } else {
+    // Softening with the SPH kernel of each particle's h (Price & Monaghan 2007): the cubic
+    // spline's own softened potential, Wendland C2's for the Wendland family and the Gaussian
+    // (closest shape with a closed form).
+    if (!p.has(Field::smoothing_length))
+      throw InputError(scene_path,
+                       "[self_gravity] softening = \"kernel\" needs smoothing lengths in the "
+                       "initial conditions (or [hydro]); give a fixed softening length in m");
+    const bool cubic = hydro && hydro->kernel == kernels::KernelType::cubic_spline;
+    solver_.softening =
+        cubic ? gravity::SofteningKind::cubic_spline : gravity::SofteningKind::wendland_c2;
+  }
+  // Kernel softening with h from the density loop: the grad-h softening terms (gravity.hpp)
+  // with its Omega and rho, so that the total energy is conserved while h changes. Without
+  // hydro, or with fixed h, h does not follow the positions: no terms (exactly).
+  grad_h_terms_ = hydro && !hydro->fixed_h && dimension == 3 &&
+                  solver_.softening != gravity::SofteningKind::fixed;
+}
+
+gravity::GravityResult SelfGravity::apply(Particles& p, ConstVec3Span previous_acc,
+                                          tree::Octree* tree) {
+  const std::size_t n = p.size();
+  for (auto* g : {&ax_, &ay_, &az_}) g->assign(n, 0.0);
+  const Particles& cp = p;
+  const std::span<const double> h = cp.has(Field::smoothing_length)
+                                        ? cp.real(Field::smoothing_length)
+                                        : std::span<const double>{};
+  gravity::GradHTerms grad_h;
+  if (grad_h_terms_) {
+    grad_h.omega = cp.real(Field::grad_h);
+    grad_h.density = cp.real(Field::density);
+    grad_h.kernel = kernel_;
+    grad_h.dimension = dimension_;
+  }
+  const gravity::GravityResult result =
+      gravity::compute_gravity(cp.vec(Field::position), cp.real(Field::mass), h, solver_,
+                               Vec3Span{ax_, ay_, az_}, p.real(Field::potential), previous_acc,
+                               grad_h, solver_.mode == gravity::GravityMode::tree ? tree : nullptr);
+  auto a = p.vec(Field::acceleration);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    a.x[i] += ax_[i];
+    a.y[i] += ay_[i];
+    a.z[i] += az_[i];
+  }
+  time_step_ =
+      gravity::gravity_time_step(ConstVec3Span{ax_, ay_, az_}, h, solver_, time_step_factor_);
+  return result;
+}
+
+}  // namespace sph::physics

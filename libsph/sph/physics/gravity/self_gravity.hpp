@@ -1,0 +1,43 @@
+#pragma once
+// The self-gravity stage of a step: the scene's [self_gravity] mapped once onto the solver
+// (gravity/gravity.hpp), the acceleration added to the particles', the potential, and the
+// gravity time-step criterion dt = sqrt(2 eta eps / |a|) (GADGET-2 eq. 34, SWIFT).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sph/core/particles.hpp"
+#include "sph/gravity/gravity.hpp"
+#include "sph/scene/scene.hpp"
+#include "sph/tree/octree.hpp"
+
+namespace sph::physics {
+
+class SelfGravity {
+ public:
+  /// Throws InputError (naming `scene_path`) when kernel softening lacks smoothing lengths.
+  SelfGravity(const scene::GravityConfig& config, const std::optional<scene::HydroConfig>& hydro,
+              int dimension, const Particles& p, const std::string& scene_path);
+
+  /// Adds gravity to acceleration and sets potential. `previous_acc` (optional) feeds the
+  /// relative opening criterion; `tree` (optional) is the step's octree over the positions.
+  gravity::GravityResult apply(Particles& p, ConstVec3Span previous_acc, tree::Octree* tree);
+
+  /// The gravity criterion of the last apply() (infinity before the first).
+  double time_step() const { return time_step_; }
+  /// A checkpoint's value, so that a resumed run takes the same first step.
+  void restore_time_step(double dt) { time_step_ = dt; }
+  const gravity::GravityConfig& solver() const { return solver_; }
+  bool relative_criterion() const { return solver_.relative_alpha > 0; }
+
+ private:
+  gravity::GravityConfig solver_;
+  double time_step_factor_;
+  bool grad_h_terms_;  // kernel softening with h following the density (3D hydro, free h)
+  kernels::KernelType kernel_;
+  int dimension_;
+  double time_step_;
+  std::vector<double> ax_, ay_, az_;  // scratch: this step's gravity alone
+};
+
+}  // namespace sph::physics
