@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <variant>
+
 #include "sph/core/error.hpp"
 
 namespace sph::scene {
@@ -50,7 +52,8 @@ gravitational_constant = 1
 timescale = 500
 [materials.0]
 gamma = 1.4
-)", "s.toml", ".");
+)",
+                              "s.toml", ".");
   ASSERT_TRUE(s.hydro && s.artificial_viscosity && s.self_gravity && s.damping && s.box);
   EXPECT_EQ(s.hydro->kernel, kernels::KernelType::cubic_spline);
   EXPECT_EQ(s.artificial_viscosity->alpha, 1.5);
@@ -60,9 +63,9 @@ gamma = 1.4
   EXPECT_EQ(s.self_gravity->fixed_softening, 100.0);
   EXPECT_EQ(s.box->periodic[1], 0.5);
   ASSERT_EQ(s.materials.count(0), 1u);
-  EXPECT_EQ(s.materials.at(0)[0].first, "gamma");
-  EXPECT_EQ(s.effects(), (std::vector<std::string>{"hydro", "artificial_viscosity",
-                                                    "self_gravity", "damping"}));
+  EXPECT_EQ(s.materials.at(0).count("gamma"), 1u);
+  EXPECT_EQ(s.effects(),
+            (std::vector<std::string>{"hydro", "artificial_viscosity", "self_gravity", "damping"}));
 }
 
 TEST(Scene, MisspeltSectionOrKeyNamesTheKnownOnes) {
@@ -117,7 +120,8 @@ TEST(Scene, SetOverridesAnyEntry) {
   EXPECT_EQ(s.run.t_end, 3.0);
   ASSERT_TRUE(s.self_gravity);
   EXPECT_EQ(s.self_gravity->opening_angle, 0.7);
-  EXPECT_EQ(s.materials.at(101)[0].second, "2700");
+  // Typed: the number itself, not its text.
+  EXPECT_EQ(std::get<double>(s.materials.at(101).at("rho0")), 2700.0);
   EXPECT_THROW(parse_scene("[run]\nt_end = 1\n", "s", ".", {"hydr.eta=1"}), UsageError);
   EXPECT_THROW(parse_scene("[run]\nt_end = 1\n", "s", ".", {"hydro.etaa=1"}), UsageError);
   EXPECT_THROW(parse_scene("[run]\nt_end = 1\n", "s", ".", {"hydro"}), UsageError);
@@ -127,9 +131,9 @@ TEST(Scene, PeakPressureTrackingIsOffUnlessAskedAndNeedsHydro) {
   EXPECT_FALSE(parse_scene("[run]\nt_end = 1\n[hydro]\n", "s.toml", ".").run.track_peak_pressure);
   EXPECT_TRUE(parse_scene("[run]\nt_end = 1\ntrack_peak_pressure = true\n[hydro]\n", "s.toml", ".")
                   .run.track_peak_pressure);
-  EXPECT_TRUE(parse_scene("[run]\nt_end = 1\n[hydro]\n", "s.toml", ".",
-                          {"run.track_peak_pressure=true"})
-                  .run.track_peak_pressure);
+  EXPECT_TRUE(
+      parse_scene("[run]\nt_end = 1\n[hydro]\n", "s.toml", ".", {"run.track_peak_pressure=true"})
+          .run.track_peak_pressure);
   EXPECT_NE(error_of("[run]\nt_end = 1\ntrack_peak_pressure = true\n")
                 .find("[run] track_peak_pressure needs [hydro]"),
             std::string::npos);

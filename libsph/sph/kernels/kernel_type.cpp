@@ -12,10 +12,14 @@ namespace {
 // Volume of the unit ball in dim dimensions: 2, pi, 4 pi/3.
 double unit_ball_volume(int dim) {
   switch (dim) {
-    case 1: return 2.0;
-    case 2: return detail::pi;
-    case 3: return 4.0 * detail::pi / 3.0;
-    default: break;
+    case 1:
+      return 2.0;
+    case 2:
+      return detail::pi;
+    case 3:
+      return 4.0 * detail::pi / 3.0;
+    default:
+      break;
   }
   throw InputError("kernel", "dimension must be 1, 2 or 3 (got " + std::to_string(dim) + ")");
 }
@@ -23,26 +27,39 @@ double unit_ball_volume(int dim) {
 
 std::string_view kernel_name(KernelType type) noexcept {
   switch (type) {
-    case KernelType::gaussian: return "gaussian";
-    case KernelType::cubic_spline: return "cubic_spline";
-    case KernelType::wendland_c2: return "wendland_c2";
-    case KernelType::wendland_c4: return "wendland_c4";
-    case KernelType::wendland_c6: return "wendland_c6";
+    case KernelType::gaussian:
+      return "gaussian";
+    case KernelType::cubic_spline:
+      return "cubic_spline";
+    case KernelType::wendland_c2:
+      return "wendland_c2";
+    case KernelType::wendland_c4:
+      return "wendland_c4";
+    case KernelType::wendland_c6:
+      return "wendland_c6";
   }
   return "unknown";
 }
 
-KernelType parse_kernel_type(std::string_view name) {
-  for (KernelType t : all_kernel_types) {
+std::optional<KernelType> find_kernel_type(std::string_view name) {
+  for (KernelType t : all_kernel_types)
     if (kernel_name(t) == name) return t;
-  }
-  std::string expected;
+  return std::nullopt;
+}
+
+std::string kernel_names() {
+  std::string names;
   for (KernelType t : all_kernel_types) {
-    if (!expected.empty()) expected += ", ";
-    expected += kernel_name(t);
+    if (!names.empty()) names += ", ";
+    names += kernel_name(t);
   }
+  return names;
+}
+
+KernelType parse_kernel_type(std::string_view name) {
+  if (const auto t = find_kernel_type(name)) return *t;
   throw InputError("kernel", "unknown kernel '" + std::string(name) + "' (expected one of " +
-                                 expected + ")");
+                                 kernel_names() + ")");
 }
 
 double kernel_gamma(KernelType type, int dim) {
@@ -57,8 +74,8 @@ double neighbour_number(KernelType type, double eta, int dim) {
 
 double eta_for_neighbours(KernelType type, double n_ngb, int dim) {
   if (!(n_ngb > 0.0)) {
-    throw InputError("kernel", "neighbour number must be positive (got " +
-                                   std::to_string(n_ngb) + ")");
+    throw InputError("kernel",
+                     "neighbour number must be positive (got " + std::to_string(n_ngb) + ")");
   }
   const double x = std::pow(n_ngb / unit_ball_volume(dim), 1.0 / dim);
   return x / kernel_gamma(type, dim);

@@ -5,6 +5,8 @@
 // unit ball (2, pi, 4 pi/3). The compile-time kernels are in kernel_shapes.hpp; dispatch from
 // this enum to them is in kernel_dispatch.hpp.
 #include <array>
+#include <optional>
+#include <string>
 #include <string_view>
 
 namespace sph::kernels {
@@ -22,6 +24,10 @@ std::string_view kernel_name(KernelType type) noexcept;
 /// Inverse of kernel_name (exact, lower case). Throws InputError("kernel", ...) naming the
 /// value and the accepted names.
 KernelType parse_kernel_type(std::string_view name);
+/// The same without throwing: nullopt for an unknown name.
+std::optional<KernelType> find_kernel_type(std::string_view name);
+/// The accepted names, comma separated, in enum order (for messages).
+std::string kernel_names();
 
 /// gamma_K = H/h of `type` in `dim` dimensions (kernel_shapes.hpp). Throws InputError for
 /// dim outside 1..3.

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 #include <toml.hpp>
+#include <type_traits>
 
 #include "sph/core/error.hpp"
 #include "sph/io/streams.hpp"
@@ -14,23 +15,59 @@
 namespace sph::scene {
 namespace {
 
-// The schema: every section and its keys. A key not listed here is an error, so that a
-// misspelt key never silently falls back to a default.
+// Collects the names a section's declare_keys declares (the schema).
+struct KeyNames {
+  std::vector<std::string> names;
+  template <class... A>
+  void add(const std::string& key, A&&...) {
+    names.push_back(key);
+  }
+  template <class T>
+  void number(const std::string& k, T&) {
+    add(k);
+  }
+  template <class T>
+  void positive(const std::string& k, T&) {
+    add(k);
+  }
+  template <class T>
+  void required_positive(const std::string& k, T&, const char*) {
+    add(k);
+  }
+  template <class T>
+  void integer(const std::string& k, T&, long, long) {
+    add(k);
+  }
+  void boolean(const std::string& k, bool&) { add(k); }
+  void path(const std::string& k, std::string&) { add(k); }
+  void word(const std::string& k, std::string&, std::initializer_list<const char*>) { add(k); }
+  template <class T, class P>
+  void parsed(const std::string& k, T&, const std::string&, P&&) {
+    add(k);
+  }
+  void length_or_word(const std::string& k, double&, const char*, bool&) { add(k); }
+  void lengths(const std::string& k, std::array<double, 3>&) { add(k); }
+};
+
+template <class Config>
+std::vector<std::string> keys_of() {
+  KeyNames k;
+  Config c;
+  declare_keys(k, c);
+  return k.names;
+}
+
+// The schema: every section and its keys. A key not listed is an error, so that a misspelt
+// key never silently falls back to a default.
 const std::map<std::string, std::vector<std::string>>& schema() {
   static const std::map<std::string, std::vector<std::string>> s{
-      {"run",
-       {"ic", "t_end", "output_dir", "snapshot_every", "checkpoint_every", "dimension", "dt_max",
-        "dt_min", "max_steps", "track_peak_pressure"}},
-      {"box", {"periodic"}},
-      {"hydro",
-       {"kernel", "eta", "cfl", "accel_factor", "u_change", "fixed_h", "h_tolerance", "h_min",
-        "h_max", "density_estimate"}},
-      {"artificial_viscosity", {"alpha", "beta", "balsara"}},
-      {"artificial_conductivity", {"alpha_u"}},
-      {"self_gravity",
-       {"mode", "opening_angle", "relative_criterion", "softening", "gravitational_constant",
-        "write_potential", "time_step_factor"}},
-      {"damping", {"timescale", "hold_internal_energy"}},
+      {"run", keys_of<RunConfig>()},
+      {"box", keys_of<BoxConfig>()},
+      {"hydro", keys_of<HydroConfig>()},
+      {"artificial_viscosity", keys_of<ArtificialViscosityConfig>()},
+      {"artificial_conductivity", keys_of<ArtificialConductivityConfig>()},
+      {"self_gravity", keys_of<GravityConfig>()},
+      {"damping", keys_of<DampingConfig>()},
       {"materials", {}},  // [materials.ID] tables, checked by the EOS registry
   };
   return s;
@@ -110,6 +147,91 @@ class Reader {
   std::string section_name_;
 };
 
+std::string resolve(const std::string& path, const std::string& directory) {
+  if (path.empty() || path == "-" || std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(directory) / path).lexically_normal().string();
+}
+
+// Reads a section by its declare_keys: each key, if present, replaces the default in place.
+class KeyReader {
+ public:
+  KeyReader(Reader& r, const std::string& directory) : r_(r), directory_(directory) {}
+
+  void number(const std::string& k, double& x) { x = r_.number(k, x); }
+  void positive(const std::string& k, double& x) { x = r_.number(k, x, true); }
+  void required_positive(const std::string& k, double& x, const char* unit) {
+    if (!r_.has(k)) r_.fail(k, std::string("is required") + (*unit ? " " : "") + unit);
+    x = r_.number(k, x, true);
+  }
+  template <class T>
+  void integer(const std::string& k, T& x, long lo, long hi) {
+    const long v = r_.integer(k, static_cast<long>(x));
+    if (v < lo || v > hi) {
+      if (hi - lo == 2)
+        r_.fail(k, "must be " + std::to_string(lo) + ", " + std::to_string(lo + 1) + " or " +
+                       std::to_string(hi) + " (got " + std::to_string(v) + ")");
+      r_.fail(k, "must be at least " + std::to_string(lo) + " (got " + std::to_string(v) + ")");
+    }
+    x = static_cast<T>(v);
+  }
+  void boolean(const std::string& k, bool& x) { x = r_.boolean(k, x); }
+  void path(const std::string& k, std::string& x) { x = resolve(r_.string(k, x), directory_); }
+  void word(const std::string& k, std::string& x, std::initializer_list<const char*> words) {
+    x = r_.string(k, x);
+    std::string expected;
+    std::size_t i = 0;
+    for (const char* w : words) {
+      if (x == w) return;
+      if (i > 0) expected += i + 1 == words.size() ? " or " : ", ";
+      expected += std::string("\"") + w + "\"";
+      ++i;
+    }
+    r_.fail(k, "must be " + expected + " (got \"" + x + "\")");
+  }
+  template <class T, class Parse>
+  void parsed(const std::string& k, T& x, const std::string& expected, Parse&& parse) {
+    if (!r_.has(k)) return;
+    const toml::value& v = r_.raw(k);
+    const auto value = v.is_string() ? parse(v.as_string().str) : decltype(parse(""))();
+    if (!value)
+      r_.fail(k, "must be " + expected + " (got " +
+                     (v.is_string() ? "\"" + to_text(v) + "\"" : to_text(v)) + ")");
+    x = *value;
+  }
+  void length_or_word(const std::string& k, double& length, const char* word, bool& is_word) {
+    if (!r_.has(k)) return;
+    const toml::value& v = r_.raw(k);
+    if (v.is_string()) {
+      if (v.as_string().str != word)
+        r_.fail(k,
+                std::string("must be \"") + word + "\" or a length in m (got " + to_text(v) + ")");
+      is_word = true;
+      return;
+    }
+    is_word = false;
+    length = r_.number(k, 0, true);
+  }
+  void lengths(const std::string& k, std::array<double, 3>& x) {
+    if (!r_.has(k)) return;
+    const toml::value& v = r_.raw(k);
+    if (!v.is_array() || v.as_array().size() != 3)
+      r_.fail(k, "must be an array of three box lengths (got " + to_text(v) + ")");
+    for (std::size_t c = 0; c < 3; ++c) {
+      const toml::value& e = v.as_array()[c];
+      const double d = e.is_floating()  ? e.as_floating()
+                       : e.is_integer() ? static_cast<double>(e.as_integer())
+                                        : -1.0;
+      if (!(d >= 0) || !std::isfinite(d))
+        r_.fail(k, "entries must be non-negative lengths (got " + to_text(v) + ")");
+      x[c] = d;
+    }
+  }
+
+ private:
+  Reader& r_;
+  const std::string& directory_;
+};
+
 toml::value parse_value_text(const std::string& text) {
   // A --set value is TOML when it parses as TOML (numbers, booleans, arrays, quoted
   // strings), otherwise a bare string: `--set hydro.kernel=cubic_spline` works unquoted.
@@ -125,21 +247,19 @@ toml::value parse_value_text(const std::string& text) {
 void apply_override(toml::value& doc, const std::string& spec) {
   const auto eq = spec.find('=');
   const auto dot = spec.find('.');
-  if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 ||
-      dot + 1 == eq)
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq)
     throw UsageError("--set " + spec + ": expected section.key=value");
   const std::string section = spec.substr(0, dot);
   const std::string key = spec.substr(dot + 1, eq - dot - 1);
   const std::string value = spec.substr(eq + 1);
   // A misspelt --set is a command-line error (exit 2), naming the known sections or keys.
   if (!schema().count(section))
-    throw UsageError("--set " + spec + ": unknown section [" + section + "] (known: " +
-                               join([] {
-                                 std::vector<std::string> k;
-                                 for (const auto& [s, _] : schema()) k.push_back(s);
-                                 return k;
-                               }()) +
-                               ")");
+    throw UsageError("--set " + spec + ": unknown section [" + section + "] (known: " + join([] {
+                       std::vector<std::string> k;
+                       for (const auto& [s, _] : schema()) k.push_back(s);
+                       return k;
+                     }()) +
+                     ")");
   const auto& keys = schema().at(section);
   if (section != "materials" && std::find(keys.begin(), keys.end(), key) == keys.end())
     throw UsageError("--set " + spec + ": [" + section + "] has no key '" + key +
@@ -160,23 +280,7 @@ void apply_override(toml::value& doc, const std::string& spec) {
   sec.as_table()[key] = parse_value_text(value);
 }
 
-std::string resolve(const std::string& path, const std::string& directory) {
-  if (path.empty() || path == "-" || std::filesystem::path(path).is_absolute()) return path;
-  return (std::filesystem::path(directory) / path).lexically_normal().string();
-}
-
 }  // namespace
-
-DensityEstimate parse_density_estimate(const std::string& text, const std::string& where) {
-  if (text == "standard") return DensityEstimate::standard;
-  if (text == "interface") return DensityEstimate::interface;
-  throw InputError(where,
-                   "density_estimate must be \"standard\" or \"interface\" (got \"" + text + "\")");
-}
-
-const char* density_estimate_name(DensityEstimate e) {
-  return e == DensityEstimate::interface ? "interface" : "standard";
-}
 
 std::vector<std::string> Scene::effects() const {
   std::vector<std::string> e;
@@ -231,12 +335,19 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
         } catch (const std::exception&) {
         }
         if (id < 0 || id > 999)
-          throw InputError(name, "[materials." + id_text +
-                                     "]: a material is named by its SWIFT ID (0-999)");
+          throw InputError(
+              name, "[materials." + id_text + "]: a material is named by its SWIFT ID (0-999)");
         if (!mat.is_table()) throw InputError(name, "[materials." + id_text + "] must be a table");
-        auto& entries = s.materials[id];
+        eos::MaterialKeys& entries = s.materials[id];
         for (const auto& [k, v] : mat.as_table()) {
-          entries.emplace_back(k, to_text(v));
+          // Numbers as numbers, everything else as its text (the registry names what it
+          // expected).
+          if (v.is_floating())
+            entries[k] = v.as_floating();
+          else if (v.is_integer())
+            entries[k] = static_cast<double>(v.as_integer());
+          else
+            entries[k] = v.is_string() ? v.as_string().str : to_text(v);
           s.parameters.emplace_back("materials." + id_text + ":" + k, to_text(v));
         }
       }
@@ -253,126 +364,30 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
   auto section = [&](const std::string& sec) -> const toml::table* {
     return top.count(sec) ? &top.at(sec).as_table() : nullptr;
   };
-  static const toml::table empty;
-
-  {
-    const toml::table* t = section("run");
+  // Each present section read by its declaration; an absent one stays std::nullopt (the
+  // effect off), except [run], which is required.
+  auto read = [&](const std::string& sec, auto& config) {
+    static const toml::table empty;
+    const toml::table* t = section(sec);
     Reader r(t ? *t : empty, name);
-    r.named("run");
-    if (!t || !r.has("t_end")) throw InputError(name, "[run] t_end is required");
-    s.run.ic = resolve(r.string("ic", ""), directory);
-    s.run.t_end = r.number("t_end", 0, true);
-    s.run.output_dir = resolve(r.string("output_dir", "out"), directory);
-    s.run.snapshot_every = r.number("snapshot_every", 0);
-    s.run.checkpoint_every = r.number("checkpoint_every", 600);
-    s.run.dimension = static_cast<int>(r.integer("dimension", 3));
-    if (s.run.dimension < 1 || s.run.dimension > 3)
-      r.fail("dimension", "must be 1, 2 or 3 (got " + std::to_string(s.run.dimension) + ")");
-    s.run.dt_max = r.number("dt_max", s.run.dt_max, true);
-    s.run.dt_min = r.number("dt_min", 0);
-    s.run.max_steps = r.integer("max_steps", 0);
-    s.run.track_peak_pressure = r.boolean("track_peak_pressure", false);
-  }
-  if (const toml::table* t = section("box")) {
-    Reader r(*t, name);
-    r.named("box");
-    BoxConfig b;
-    if (r.has("periodic")) {
-      const toml::value& v = r.raw("periodic");
-      if (!v.is_array() || v.as_array().size() != 3)
-        r.fail("periodic", "must be an array of three box lengths (got " + to_text(v) + ")");
-      for (int c = 0; c < 3; ++c) {
-        const toml::value& e = v.as_array()[static_cast<std::size_t>(c)];
-        const double x = e.is_floating()  ? e.as_floating()
-                         : e.is_integer() ? static_cast<double>(e.as_integer())
-                                          : -1.0;
-        if (!(x >= 0) || !std::isfinite(x))
-          r.fail("periodic", "entries must be non-negative lengths (got " + to_text(v) + ")");
-        b.periodic[static_cast<std::size_t>(c)] = x;
-      }
-    }
-    s.box = b;
-  }
-  if (const toml::table* t = section("hydro")) {
-    Reader r(*t, name);
-    r.named("hydro");
-    HydroConfig h;
-    if (r.has("kernel")) {
-      try {
-        h.kernel = kernels::parse_kernel_type(r.string("kernel", ""));
-      } catch (const InputError& e) {
-        r.fail("kernel", e.what());
-      }
-    }
-    h.eta = r.number("eta", h.eta, true);
-    h.cfl = r.number("cfl", h.cfl, true);
-    h.accel_factor = r.number("accel_factor", h.accel_factor, true);
-    h.u_change = r.number("u_change", h.u_change, true);
-    h.fixed_h = r.boolean("fixed_h", h.fixed_h);
-    h.h_tolerance = r.number("h_tolerance", h.h_tolerance, true);
-    h.h_min = r.number("h_min", h.h_min);
-    h.h_max = r.number("h_max", h.h_max, true);
-    if (r.has("density_estimate")) {
-      try {
-        h.density_estimate = parse_density_estimate(r.string("density_estimate", ""), name);
-      } catch (const InputError&) {
-        const toml::value& v = r.raw("density_estimate");
-        r.fail("density_estimate", "must be \"standard\" or \"interface\" (got " +
-                                       (v.is_string() ? "\"" + to_text(v) + "\"" : to_text(v)) +
-                                       ")");
-      }
-    }
-    s.hydro = h;
-  }
-  if (const toml::table* t = section("artificial_viscosity")) {
-    Reader r(*t, name);
-    r.named("artificial_viscosity");
-    ArtificialViscosityConfig a;
-    a.alpha = r.number("alpha", a.alpha);
-    a.beta = r.number("beta", a.beta);
-    a.balsara = r.boolean("balsara", a.balsara);
-    s.artificial_viscosity = a;
-  }
-  if (const toml::table* t = section("artificial_conductivity")) {
-    Reader r(*t, name);
-    r.named("artificial_conductivity");
-    ArtificialConductivityConfig a;
-    a.alpha_u = r.number("alpha_u", a.alpha_u);
-    s.artificial_conductivity = a;
-  }
-  if (const toml::table* t = section("self_gravity")) {
-    Reader r(*t, name);
-    r.named("self_gravity");
-    GravityConfig g;
-    g.mode = r.string("mode", g.mode);
-    if (g.mode != "tree" && g.mode != "direct")
-      r.fail("mode", "must be \"tree\" or \"direct\" (got \"" + g.mode + "\")");
-    g.opening_angle = r.number("opening_angle", g.opening_angle, true);
-    g.relative_criterion = r.number("relative_criterion", g.relative_criterion);
-    if (r.has("softening")) {
-      const toml::value& v = r.raw("softening");
-      if (v.is_string()) {
-        if (v.as_string().str != "kernel")
-          r.fail("softening", "must be \"kernel\" or a length in m (got " + to_text(v) + ")");
-      } else {
-        g.kernel_softening = false;
-        g.fixed_softening = r.number("softening", 0, true);
-      }
-    }
-    g.gravitational_constant = r.number("gravitational_constant", g.gravitational_constant, true);
-    g.write_potential = r.boolean("write_potential", g.write_potential);
-    g.time_step_factor = r.number("time_step_factor", g.time_step_factor, true);
-    s.self_gravity = g;
-  }
-  if (const toml::table* t = section("damping")) {
-    Reader r(*t, name);
-    r.named("damping");
-    DampingConfig d;
-    d.timescale = r.number("timescale", 0, true);
-    d.hold_internal_energy = r.boolean("hold_internal_energy", false);
-    if (!r.has("timescale")) r.fail("timescale", "is required (s)");
-    s.damping = d;
-  }
+    r.named(sec);
+    KeyReader k(r, directory);
+    declare_keys(k, config);
+  };
+  auto optional = [&](const std::string& sec, auto& slot) {
+    if (!section(sec)) return;
+    typename std::remove_reference_t<decltype(slot)>::value_type config;
+    read(sec, config);
+    slot = config;
+  };
+  if (!section("run")) throw InputError(name, "[run] t_end is required");
+  read("run", s.run);
+  optional("box", s.box);
+  optional("hydro", s.hydro);
+  optional("artificial_viscosity", s.artificial_viscosity);
+  optional("artificial_conductivity", s.artificial_conductivity);
+  optional("self_gravity", s.self_gravity);
+  optional("damping", s.damping);
   if (s.artificial_viscosity && !s.hydro)
     throw InputError(name, "[artificial_viscosity] needs [hydro]");
   if (s.artificial_conductivity && !s.hydro)

@@ -1,0 +1,19 @@
+#pragma once
+// [damping]: velocity damping for settling bodies (physics/damping/damping.hpp). Keys declared
+// once (scene/section_keys.hpp).
+namespace sph::physics {
+
+struct DampingConfig {
+  double timescale = 0;  ///< s; dv/dt -= v / timescale
+  /// Hold each particle's internal energy at its initial value (du/dt = 0) while settling, so
+  /// that viscous heating does not puff a body up (issue 6, --relax).
+  bool hold_internal_energy = false;
+};
+
+template <class Keys>
+void declare_keys(Keys& k, DampingConfig& c) {
+  k.required_positive("timescale", c.timescale, "(s)");
+  k.boolean("hold_internal_energy", c.hold_internal_energy);
+}
+
+}  // namespace sph::physics
