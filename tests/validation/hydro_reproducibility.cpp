@@ -2,15 +2,27 @@
 // threads give bit-identical snapshots), and a run stopped at a checkpoint and resumed with
 // resume_scene reproduces the uninterrupted run bit for bit. Small Sedov blast (10^3 cubic
 // lattice, periodic unit box) with every effect of the hydro scene on.
+// Resume with the planetary effects too (issue 27): a two-layer body (iron core, basalt
+// mantle, Tillotson), unrelaxed so that it moves, under tree self-gravity with kernel
+// softening, [damping] and density_estimate = "interface". These add run state that the hydro
+// scene has not (the gravity step carried from one step to the next, the potential energy of
+// the conservation record) and fields (gravity, the interface density's sweeps). The gravity
+// time-step factor is set low (0.0005 instead of 0.025) so that the gravity criterion sets most
+// steps and a checkpoint's gravity step matters to the resumed run.
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cstdio>
 #include <cstring>
 #include <string>
 
+#include "sph/icgen/body.hpp"
+#include "sph/icgen/profile.hpp"
+#include "sph/icgen/profile_options.hpp"
 #include "sph/icgen/test_problems.hpp"
 #include "sph/icgen/test_problems_analysis.hpp"
 #include "sph/integrator/simulation.hpp"
+#include "sph/integrator/time_step.hpp"
 #include "sph/scene/scene.hpp"
 #include "support/temp_dir.hpp"
 
@@ -66,7 +78,8 @@ void expect_identical(const sph::io::Snapshot& a, const sph::io::Snapshot& b) {
     } else {
       for (int c = 0; c < 3; ++c) {
         const auto x = a.particles.vec(f)[c], y = b.particles.vec(f)[c];
-        EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size_bytes()), 0) << info.name << "[" << c << "]";
+        EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size_bytes()), 0)
+            << info.name << "[" << c << "]";
       }
     }
   }
@@ -113,6 +126,79 @@ TEST(HydroReproducibility, ResumedRunRepeatsUninterruptedRun) {
   // The middle snapshot (t = 0.005) too: it may fall in either part.
   expect_identical(sph::io::read_snapshot(whole.run.output_dir + "/snapshot_0001.h5"),
                    sph::io::read_snapshot(part.run.output_dir + "/snapshot_0001.h5"));
+}
+
+const char* kPlanetScene = R"([run]
+t_end = 400.0
+snapshot_every = 200.0
+checkpoint_every = 0
+[hydro]
+kernel = "wendland_c2"
+eta = 1.487
+cfl = 0.2
+density_estimate = "interface"
+[artificial_viscosity]
+alpha = 1.5
+beta = 4.0
+balsara = true
+[self_gravity]
+mode = "tree"
+opening_angle = 0.5
+softening = "kernel"
+time_step_factor = 0.0005
+[damping]
+timescale = 2000.0
+)";
+
+/// A 1000 km body, 30% iron core under a basalt mantle by mass, 300 K, SEA shells, unrelaxed.
+sph::io::Snapshot planet() {
+  sph::icgen::ProfileOptions po;
+  po.radius = 1000;
+  po.radius_unit = "km";
+  po.layers = {"iron:0.3", "basalt:0.7"};
+  const sph::icgen::Profile profile = sph::icgen::solve_profile(po.spec());
+  sph::icgen::BodyOptions bo;
+  bo.particles = 600;
+  bo.seed = 3;
+  sph::io::Snapshot s;
+  s.particles = sph::icgen::place_body(profile, bo);
+  return s;
+}
+
+TEST(HydroReproducibility, ResumedPlanetRunWithGravityDampingInterfaceRepeats) {
+  sph::test::TempDir dir;
+  sph::integrator::RunOptions opt;
+  opt.progress = false;
+  auto planet_scene = [&](const std::string& out) {
+    sph::scene::Scene s = sph::scene::parse_scene(kPlanetScene, "planet.toml", dir.path().string());
+    s.run.output_dir = dir.file(out);
+    return s;
+  };
+  const sph::io::Snapshot ic = planet();
+  const auto whole = planet_scene("whole");
+  const auto full = sph::integrator::run_scene(whole, ic, opt);
+  const auto gravity = static_cast<std::size_t>(sph::integrator::StepLimit::gravity);
+  std::printf("planet run: %ld steps, %ld set by gravity\n", full.steps,
+              full.steps_limited_by[gravity]);
+  ASSERT_GT(full.steps, 10);
+  auto part = planet_scene("parts");
+  part.run.checkpoint_every = 1e-9;
+  part.run.max_steps = full.steps / 2;
+  EXPECT_EQ(sph::integrator::run_scene(part, ic, opt).steps, full.steps / 2);
+  part.run.max_steps = 0;
+  sph::integrator::RunOptions ropt = opt;
+  ropt.resume_dir = part.run.output_dir;
+  const auto second = sph::integrator::resume_scene(part, ropt);
+  EXPECT_EQ(second.steps, full.steps);
+  // The resumed part's steps are set by the gravity criterion (else its carried-over value
+  // would not be tested).
+  EXPECT_GT(second.steps_limited_by[gravity], 0);
+  expect_identical(sph::icgen::last_snapshot(whole.run.output_dir),
+                   sph::icgen::last_snapshot(part.run.output_dir));
+  expect_identical(sph::io::read_snapshot(whole.run.output_dir + "/snapshot_0001.h5"),
+                   sph::io::read_snapshot(part.run.output_dir + "/snapshot_0001.h5"));
+  // The conservation record continues unchanged: the diagnostics' last rows agree.
+  EXPECT_EQ(full.energy_drift, second.energy_drift);
 }
 
 }  // namespace
