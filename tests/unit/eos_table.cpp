@@ -1,8 +1,12 @@
 // Tabulated (SESAME-style) EOS: tables generated here from analytic EOS, written in SWIFT's
 // format, read back; interpolation error order; out-of-table clamping; corrupt files.
+// The sound speed against an exact one (ideal gas), and a file in SWIFT's published table
+// format written here line by line (not by write_sesame_table), with the rho = 0 and T = 0
+// rows SWIFT's and WoMa's tables carry.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -30,14 +34,17 @@ fs::path tmp_dir() {
 
 std::vector<double> logspace(double a, double b, int n) {
   std::vector<double> v(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) v[static_cast<std::size_t>(i)] = a * std::pow(b / a, double(i) / (n - 1));
+  for (int i = 0; i < n; ++i)
+    v[static_cast<std::size_t>(i)] = a * std::pow(b / a, double(i) / (n - 1));
   return v;
 }
 
 // Ideal gas with a cold term, written from the definitions: u = c_v T + k rho (so each density
 // has its own u column), P = (gamma - 1) rho c_v T, c^2 = gamma P / rho, s = c_v ln T - R ln rho.
 constexpr double kGamma = 1.4, kCv = 700.0, kK = 50.0;
-double true_P(double rho, double u) { return (kGamma - 1) * rho * (u - kK * rho); }
+double true_P(double rho, double u) {
+  return (kGamma - 1) * rho * (u - kK * rho);
+}
 
 std::string write_gas_table(int n, const std::string& name) {
   const auto rho = logspace(1.0, 1000.0, n), T = logspace(100.0, 1e5, n);
@@ -57,7 +64,8 @@ std::string write_gas_table(int n, const std::string& name) {
 // Max relative error of P and T at fixed random points well inside the table.
 void max_errors(const SesameTable& t, double& eP, double& eT) {
   std::mt19937 gen(12345);
-  std::uniform_real_distribution<double> lr(std::log(2.0), std::log(500.0)), lt(std::log(200.0), std::log(5e4));
+  std::uniform_real_distribution<double> lr(std::log(2.0), std::log(500.0)),
+      lt(std::log(200.0), std::log(5e4));
   eP = eT = 0;
   for (int k = 0; k < 2000; ++k) {
     const double rho = std::exp(lr(gen)), T = std::exp(lt(gen));
@@ -74,7 +82,9 @@ std::string read_all(const std::string& p) {
   ss << f.rdbuf();
   return ss.str();
 }
-void write_all(const std::string& p, const std::string& s) { std::ofstream(p) << s; }
+void write_all(const std::string& p, const std::string& s) {
+  std::ofstream(p) << s;
+}
 
 std::string error_of(const std::string& path) {
   try {
@@ -110,7 +120,9 @@ TEST(EosTable, InterpolationErrorFallsAtSecondOrder) {
   std::vector<double> eP, eT;
   for (int n : {11, 21, 41, 81}) {
     double p, t;
-    max_errors(sph::eos::read_sesame_table(write_gas_table(n, "order_" + std::to_string(n) + ".txt")), p, t);
+    max_errors(
+        sph::eos::read_sesame_table(write_gas_table(n, "order_" + std::to_string(n) + ".txt")), p,
+        t);
     eP.push_back(p);
     eT.push_back(t);
   }
@@ -124,13 +136,14 @@ TEST(EosTable, InterpolationErrorFallsAtSecondOrder) {
 }
 
 // Same with a table generated from Tillotson granite in its compressed region (smooth there):
-// u = u_cold(rho) + c_v T, P and c from the library's Tillotson; order 2 +- 0.3. Queries keep
-// T >= 500 K above the table's 1 K: closer to the cold curve a query falls below the
+// u = u_cold(rho) + c_v T, P and c from the library's Tillotson; order 2 +- 0.3 for both P and
+// the sound speed c against the library's Tillotson c (its own test: eos_tillotson.cpp). Queries
+// keep T >= 500 K above the table's 1 K: closer to the cold curve a query falls below the
 // neighbouring density's coldest entry (u_cold rises by ~1e5 J/kg per cell) and is clamped,
 // which is first order (as in SWIFT).
 TEST(EosTable, TillotsonTableSecondOrder) {
   const auto mats = sph::eos::Materials::with_builtins();
-  std::vector<double> err;
+  std::vector<double> err, err_c;
   for (int n : {41, 81, 161}) {
     const auto rho = logspace(2680.0, 2.2 * 2680.0, n), T = logspace(1.0, 1e4, n);
     std::vector<double> u, P, c, s;
@@ -148,15 +161,23 @@ TEST(EosTable, TillotsonTableSecondOrder) {
     const auto t = sph::eos::read_sesame_table(path);
     std::mt19937 gen(7);
     std::uniform_real_distribution<double> fr(1.05, 2.0), lt(std::log(500.0), std::log(5000.0));
-    double e = 0;
+    double e = 0, ec = 0;
     for (int k = 0; k < 1000; ++k) {
       const double r = 2680 * fr(gen), uu = mats.internal_energy(101, r, std::exp(lt(gen)));
-      e = std::fmax(e, std::fabs(t.interpolate(r, uu).P / mats.pressure(101, r, uu) - 1));
+      const auto v = t.interpolate(r, uu);
+      e = std::fmax(e, std::fabs(v.P / mats.pressure(101, r, uu) - 1));
+      ec = std::fmax(ec, std::fabs(v.c / mats.state(101, r, uu).c - 1));
     }
     err.push_back(e);
+    err_c.push_back(ec);
   }
-  for (std::size_t k = 0; k + 1 < err.size(); ++k)
+  for (std::size_t k = 0; k + 1 < err.size(); ++k) {
     EXPECT_NEAR(std::log2(err[k] / err[k + 1]), 2.0, 0.3) << err[k] << " -> " << err[k + 1];
+    EXPECT_NEAR(std::log2(err_c[k] / err_c[k + 1]), 2.0, 0.3) << err_c[k] << " -> " << err_c[k + 1];
+  }
+  std::printf(
+      "Tillotson granite table: max relative error of P %.3g %.3g %.3g, of c %.3g %.3g %.3g\n",
+      err[0], err[1], err[2], err_c[0], err_c[1], err_c[2]);
 }
 
 // Out of the table: clamped to the edge (documented in sesame_table.hpp), finite, flagged.
@@ -239,4 +260,165 @@ TEST(EosTable, ThroughMaterials) {
   EXPECT_NEAR(u2, kCv * T2 + kK * 2 * rho, 3e-3 * u2);
   const double P = true_P(rho, u);
   EXPECT_NEAR(mats.density(400, P, T), rho, 3e-3 * rho);
+}
+
+namespace {
+
+// Pure ideal gas (no cold term): u = c_v T, P = (gamma - 1) rho u, c = sqrt(gamma (gamma - 1) u)
+// exactly (SWIFT's EoS docs, "Ideal Gas"; the sound speed of a gamma-law gas).
+constexpr double kGasGamma = 5.0 / 3.0, kGasCv = 1000.0;
+double gas_c(double u) {
+  return std::sqrt(kGasGamma * (kGasGamma - 1) * u);
+}
+
+// Linear interpolation of f(x) = exp(k x) over a step h: |error| <= h^2/8 max|f''| =
+// (k h)^2/8 f(x_hi) <= (k h)^2/8 exp(k h) f(x): the relative bound at any point of the step.
+double linear_exp_bound(double k, double h) {
+  return (k * h) * (k * h) / 8 * std::exp(k * h);
+}
+
+}  // namespace
+
+// The table's sound speed against the exact c = sqrt(gamma (gamma - 1) u) of an ideal gas,
+// through the hot path (Materials::state -> pressure_sound_speed) and interpolate(). The u
+// weight is linear in ln u (ln u = ln T + const in every column), c = C exp(ln u / 2): relative
+// error within linear_exp_bound(1/2, h_T), h_T the grid's step in ln T (5.9e-4 here). The
+// columns are identical, so the density weight adds nothing to c. P = (gamma - 1) rho u is
+// exp(ln rho) exp(ln u), interpolated linearly in both: for a product g(x) f(y) the bilinear
+// error is within e_x + (1 + e_x) e_y of it, e_x = linear_exp_bound(1, h_rho) (1.6e-2 here),
+// e_y = linear_exp_bound(1, h_T) (2.4e-3).
+TEST(EosTable, SoundSpeedMatchesIdealGasTruth) {
+  const int n_rho = 31, n_T = 61;
+  const auto rho = logspace(1.0, 1e4, n_rho), T = logspace(10.0, 1e5, n_T);
+  std::vector<double> u, P, c, s;
+  for (double r : rho)
+    for (double t : T) {
+      u.push_back(kGasCv * t);
+      P.push_back((kGasGamma - 1) * r * kGasCv * t);
+      c.push_back(gas_c(kGasCv * t));
+      s.push_back(0.0);
+    }
+  const std::string path = (tmp_dir() / "ideal_c.txt").string();
+  sph::eos::write_sesame_table(path, "ideal_gas", rho, T, u, P, c, s);
+  auto mats = sph::eos::Materials::with_builtins();
+  mats.configure(401, {{"table", "ideal_c.txt"}}, "test scene", tmp_dir());
+  const auto table = sph::eos::read_sesame_table(path);
+  const double hT = std::log(1e4) / (n_T - 1), hr = std::log(1e4) / (n_rho - 1);
+  const double bound_c = linear_exp_bound(0.5, hT), e_rho = linear_exp_bound(1.0, hr);
+  const double bound_P = e_rho + (1 + e_rho) * linear_exp_bound(1.0, hT);
+  std::mt19937 gen(99);
+  std::uniform_real_distribution<double> lr(std::log(1.0), std::log(1e4)),
+      lt(std::log(10.0), std::log(1e5));
+  double e_c = 0, e_P = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const double r = std::exp(lr(gen)), uu = kGasCv * std::exp(lt(gen));
+    const auto st = mats.state(401, r, uu);
+    e_c = std::fmax(e_c, std::fabs(st.c / gas_c(uu) - 1));
+    e_P = std::fmax(e_P, std::fabs(st.P / ((kGasGamma - 1) * r * uu) - 1));
+    EXPECT_EQ(table.interpolate(r, uu).c, st.c);
+  }
+  std::printf("ideal-gas table: max relative error c %.3g (bound %.3g), P %.3g (bound %.3g)\n", e_c,
+              bound_c, e_P, bound_P);
+  EXPECT_LE(e_c, bound_c);
+  EXPECT_LE(e_P, bound_P);
+  // At the nodes the written values (15 digits) come back: 1e-12.
+  for (int j : {0, 17, 60}) {
+    const double uu = kGasCv * T[std::size_t(j)];
+    EXPECT_NEAR(mats.state(401, rho[7], uu).c, gas_c(uu), 1e-12 * gas_c(uu));
+  }
+}
+
+namespace {
+
+// A table file in SWIFT's SESAME-style format as SWIFT's documentation publishes it
+// (doc/RTD/source/Planetary/equations_of_state.rst, "The format of the data files"; WoMa's
+// write_table_SESAME writes the same): 12 header lines (the material name, then 11 describing
+// the contents), version_date, "num_rho num_T", the densities (kg/m^3), the temperatures (K),
+// then one "u P c s" line per (rho, T) with rho fastest (J/kg, Pa, m/s, J/K/kg). As SWIFT's
+// tables, the first density is 0 and the first temperature 0 K (SWIFT skips both); their
+// entries carry what such rows hold: zeros at T = 0, and at rho = 0 the gas's u and c with P = 0.
+// Numbers as WoMa prints them (%.8e, a trailing space).
+std::string write_swift_format_gas(const std::string& name, int n_rho, int n_T) {
+  const auto rho_pos = logspace(1.0, 1e4, n_rho - 1), T_pos = logspace(10.0, 1e5, n_T - 1);
+  std::vector<double> rho{0.0}, T{0.0};
+  rho.insert(rho.end(), rho_pos.begin(), rho_pos.end());
+  T.insert(T.end(), T_pos.begin(), T_pos.end());
+  const std::string path = (tmp_dir() / name).string();
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  std::fprintf(f, "# Material ideal gas, gamma 5/3 (test)\n");
+  const char* lines[] = {
+      "# version_date                                                (YYYYMMDD)",
+      "# num_rho  num_T",
+      "# rho[0]   rho[1]  ...  rho[num_rho-1]                        (kg/m^3)",
+      "# T[0]     T[1]    ...  T[num_T-1]                            (K)",
+      "# u[0, 0]                 P[0, 0]     c[0, 0]     s[0, 0]     (J/kg, Pa, m/s, J/K/kg)",
+      "# u[1, 0]                 ...         ...         ...",
+      "# ...                     ...         ...         ...",
+      "# u[num_rho-1, 0]         ...         ...         ...",
+      "# u[0, 1]                 ...         ...         ...",
+      "# ...                     ...         ...         ...",
+      "# u[num_rho-1, num_T-1]   ...         ...         s[num_rho-1, num_T-1]"};
+  for (const char* l : lines) std::fprintf(f, "%s\n", l);
+  std::fprintf(f, "%d \n%d %d \n", 20220714, n_rho, n_T);
+  for (double r : rho) std::fprintf(f, "%.8e ", r);
+  std::fprintf(f, "\n");
+  for (double t : T) std::fprintf(f, "%.8e ", t);
+  std::fprintf(f, "\n");
+  for (double t : T)
+    for (double r : rho) {
+      const double uu = kGasCv * t;
+      std::fprintf(f, "%.8e %.8e %.8e %.8e \n", uu, (kGasGamma - 1) * r * uu, gas_c(uu),
+                   t > 0 && r > 0 ? kGasCv * (std::log(t) - (kGasGamma - 1) * std::log(r)) : 0.0);
+    }
+  std::fclose(f);
+  return path;
+}
+
+}  // namespace
+
+// Reading SWIFT's format: the rho = 0 and T = 0 rows are dropped (their u = 0, c = 0 and
+// log(0) must not enter the grid), the grid and values come back (9 digits in the file:
+// 1e-8 relative at the nodes), and between the nodes P and c keep the bounds derived above;
+// below the first positive density or temperature the query is clamped to it (not to the
+// dropped rows: P > 0, T = 10 K).
+TEST(EosTable, ReadsSwiftFormatWithZeroRows) {
+  const int n_rho = 31, n_T = 61;  // with the zero rows
+  const std::string path = write_swift_format_gas("swift_format.txt", n_rho, n_T);
+  const auto t = sph::eos::read_sesame_table(path);
+  EXPECT_EQ(t.version_date, 20220714);
+  EXPECT_EQ(t.num_rho, n_rho - 1);
+  EXPECT_EQ(t.num_T, n_T - 1);
+  EXPECT_NEAR(t.rho_min(), 1.0, 1e-8);
+  EXPECT_NEAR(t.rho_max(), 1e4, 1e-8 * 1e4);
+  EXPECT_NEAR(t.T.front(), 10.0, 1e-8 * 10);
+  const auto rho = logspace(1.0, 1e4, n_rho - 1), T = logspace(10.0, 1e5, n_T - 1);
+  for (int i : {0, 11, 29})
+    for (int j : {0, 23, 59}) {
+      const double r = rho[std::size_t(i)], uu = kGasCv * T[std::size_t(j)];
+      const auto v = t.interpolate(r, uu);
+      EXPECT_NEAR(v.P, (kGasGamma - 1) * r * uu, 1e-8 * (kGasGamma - 1) * r * uu);
+      EXPECT_NEAR(v.c, gas_c(uu), 1e-8 * gas_c(uu));
+      EXPECT_NEAR(v.T, T[std::size_t(j)], 1e-8 * T[std::size_t(j)]);
+    }
+  const double hT = std::log(1e4) / (n_T - 2), hr = std::log(1e4) / (n_rho - 2);
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<double> lr(0.0, std::log(1e4)), lt(std::log(10.0), std::log(1e5));
+  double e_c = 0, e_P = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double r = std::exp(lr(gen)), uu = kGasCv * std::exp(lt(gen));
+    const auto v = t.interpolate(r, uu);
+    e_c = std::fmax(e_c, std::fabs(v.c / gas_c(uu) - 1));
+    e_P = std::fmax(e_P, std::fabs(v.P / ((kGasGamma - 1) * r * uu) - 1));
+  }
+  EXPECT_LE(e_c, linear_exp_bound(0.5, hT) + 1e-8);
+  const double e_rho = linear_exp_bound(1.0, hr);
+  EXPECT_LE(e_P, e_rho + (1 + e_rho) * linear_exp_bound(1.0, hT) + 1e-8);
+  // Below the first positive density / temperature: clamped to them, not to the zero rows.
+  const auto low = t.interpolate(0.01, kGasCv * 1000);
+  EXPECT_EQ(low.P, t.interpolate(1.0, kGasCv * 1000).P);
+  EXPECT_GT(low.P, 0.0);
+  const auto cold = t.interpolate(100.0, 1.0);  // u of 1e-3 K
+  EXPECT_NEAR(cold.T, 10.0, 1e-8 * 10);
+  EXPECT_GT(cold.c, 0.0);
+  EXPECT_FALSE(t.in_table(0.01, kGasCv * 1000));
 }
