@@ -87,7 +87,10 @@ TEST(StabilityBasaltImpact, TwentyKmPerSecondStaysFiniteAndEjects) {
   //  - energy within 2e-2: a shock-dominated run at ~100 particles across the contact,
   //    with the global step; the viscosity conserves energy exactly in the continuum and
   //    the residue is the leapfrog's error over a step that resolves the contact by few
-  //    steps (measured below).
+  //    steps (printed below; measured 1.9e-3). No source gives a bound for this case: 2e-2 is
+  //    a runaway detector (a bad step or a particle on a wrong EOS branch breaks energy at
+  //    order 1), kept 10x above the measured value; energy conservation with shocks is tested
+  //    against a source in tests/validation/hydro_sedov.cpp (Phantom's 2e-4, asserted 1e-3).
   sph::test::StabilityBounds b;
   b.rho = {1e-3 * kRho0, 4 * kRho0};
   b.u = {0.0, 0.5 * kV * kV};
@@ -113,13 +116,13 @@ TEST(StabilityBasaltImpact, TwentyKmPerSecondStaysFiniteAndEjects) {
     if (r > kRt + kA) v_out_max = std::max(v_out_max, vr);
     if (uu[i] > 1.82e7) u_vap += mass[i];
   }
-  std::printf("basalt impact %zu particles (%zu target): %ld steps, %.1f s wall; rho/rho0 "
-              "%.3g..%.3f, u %.3g..%.3g J/kg, dt_min %.3g s, energy error %.2e (summary "
-              "%.2e); ejecta (r > R_t + a, v_r > 3 km/s) %.3f of the mass, fastest %.1f km/s; "
-              "vaporised (u > E_cv) %.3f\n",
-              n, n_target, summary.steps, wall, rec.rho.lo / kRho0, rec.rho.hi / kRho0,
-              rec.u.lo, rec.u.hi, rec.dt_min, rec.energy_error, summary.energy_drift,
-              ejecta / M, v_out_max / 1e3, u_vap / M);
+  std::printf(
+      "basalt impact %zu particles (%zu target): %ld steps, %.1f s wall; rho/rho0 "
+      "%.3g..%.3f, u %.3g..%.3g J/kg, dt_min %.3g s, energy error %.2e (summary "
+      "%.2e); ejecta (r > R_t + a, v_r > 3 km/s) %.3f of the mass, fastest %.1f km/s; "
+      "vaporised (u > E_cv) %.3f\n",
+      n, n_target, summary.steps, wall, rec.rho.lo / kRho0, rec.rho.hi / kRho0, rec.u.lo, rec.u.hi,
+      rec.dt_min, rec.energy_error, summary.energy_drift, ejecta / M, v_out_max / 1e3, u_vap / M);
   // At least 1% of the mass (12 particles) leaves as fast ejecta: the projectile alone is 9%
   // of the mass, and most of it and the shocked target rim are thrown out at > c.
   EXPECT_GT(ejecta / M, 0.01);

@@ -78,20 +78,26 @@ TEST(StabilityNoh, InfiniteMachImplosionStaysFiniteAndBounded) {
   b.t_end = kT;
   const auto rec = sph::test::check_run(scene.run.output_dir, b);
 
-  // Physical check: a shocked core has formed, the peak shell-averaged density inside
-  // r < 0.4 above 14 (measured 19.2; the validation run at 16 cells to the same t = 0.6 gives 27 and
-  // 20 cells 33; at 12 cells the shocked region r < 0.2 is ~2.5 h wide), and no shell above
-  // 64 + 10%.
+  // Physical check: a shocked core has formed. The peak shell-averaged density inside r < 0.4
+  // exceeds 16, the exact pre-shock density at the shock front, rho0 (1 + t/r)^2 at r = t/3
+  // (VALIDATION.md, Noh 1987): the infalling gas reaches 16 by convergence alone, so only
+  // shock compression takes a shell beyond it (measured 19.2; the validation run at 16 cells
+  // to the same t = 0.6 gives 27 and 20 cells 33; at 12 cells the shocked region r < 0.2 is
+  // ~2.5 h wide, so the post-shock 64 is far from reached). No shell above 64 + 10%: 64 is the
+  // exact solution's maximum (wall heating only lowers it at the centre); the 10% is a cap on
+  // the post-shock ringing of artificial-viscosity SPH, not from a source, and far from the
+  // measured value.
   const sph::io::Snapshot end = sph::icgen::last_snapshot(scene.run.output_dir);
   const double centre[3] = {0, 0, 0};
   const auto bins = sph::icgen::radial_density(end, centre, 0.4, 20);
   double peak = 0;
   for (const auto& bin : bins) peak = std::max(peak, bin.rho);
-  std::printf("Noh %zu particles: %ld steps, %.1f s wall; rho %.3g..%.3g, u %.3g..%.3g, "
-              "dt_min %.3g, energy error %.2e (summary %.2e); peak shell rho %.2f\n",
-              n, summary.steps, wall, rec.rho.lo, rec.rho.hi, rec.u.lo, rec.u.hi, rec.dt_min,
-              rec.energy_error, summary.energy_drift, peak);
-  EXPECT_GT(peak, 14.0);
+  std::printf(
+      "Noh %zu particles: %ld steps, %.1f s wall; rho %.3g..%.3g, u %.3g..%.3g, "
+      "dt_min %.3g, energy error %.2e (summary %.2e); peak shell rho %.2f\n",
+      n, summary.steps, wall, rec.rho.lo, rec.rho.hi, rec.u.lo, rec.u.hi, rec.dt_min,
+      rec.energy_error, summary.energy_drift, peak);
+  EXPECT_GT(peak, 16.0);
   EXPECT_LT(peak, 1.1 * 64);
 }
 
