@@ -36,7 +36,7 @@ TEST(Scene, SectionsParseIntoTypedConfiguration) {
 [run]
 t_end = 2
 [box]
-periodic = [2.0, 0.5, 0.5]
+periodic = [0.0, 0.0, 0.0]
 [hydro]
 kernel = "cubic_spline"
 eta = 1.2348
@@ -50,7 +50,8 @@ gravitational_constant = 1
 timescale = 500
 [materials.0]
 gamma = 1.4
-)", "s.toml", ".");
+)",
+                              "s.toml", ".");
   ASSERT_TRUE(s.hydro && s.artificial_viscosity && s.self_gravity && s.damping && s.box);
   EXPECT_EQ(s.hydro->kernel, kernels::KernelType::cubic_spline);
   EXPECT_EQ(s.artificial_viscosity->alpha, 1.5);
@@ -58,11 +59,36 @@ gamma = 1.4
   EXPECT_FALSE(s.artificial_viscosity->balsara);
   EXPECT_FALSE(s.self_gravity->kernel_softening);
   EXPECT_EQ(s.self_gravity->fixed_softening, 100.0);
-  EXPECT_EQ(s.box->periodic[1], 0.5);
+  EXPECT_EQ(s.box->periodic[1], 0.0);  // periodic lengths with gravity: PeriodicBoxRefuses...
   ASSERT_EQ(s.materials.count(0), 1u);
   EXPECT_EQ(s.materials.at(0)[0].first, "gamma");
-  EXPECT_EQ(s.effects(), (std::vector<std::string>{"hydro", "artificial_viscosity",
-                                                    "self_gravity", "damping"}));
+  EXPECT_EQ(s.effects(),
+            (std::vector<std::string>{"hydro", "artificial_viscosity", "self_gravity", "damping"}));
+}
+
+// Self-gravity has open boundaries only (no periodic images, no Ewald sum): a periodic box
+// with [self_gravity] would mix periodic hydro with open gravity, so the scene is refused,
+// naming the file and both sections. Each alone, or a box open on every axis, is accepted.
+TEST(Scene, PeriodicBoxRefusesSelfGravity) {
+  const std::string run = "[run]\nt_end = 1\n";
+  const std::string box = "[box]\nperiodic = [2.0, 0.5, 0.5]\n";
+  const std::string gravity = "[self_gravity]\nmode = \"direct\"\n";
+  const std::string e = error_of(run + box + gravity);
+  EXPECT_EQ(e.rfind("s.toml: [box] periodic with [self_gravity]", 0), 0u) << e;
+  EXPECT_THROW(parse_scene(run + box + gravity, "s.toml", "."), InputError);
+  // One periodic axis is enough to refuse.
+  EXPECT_NE(error_of(run + "[box]\nperiodic = [0, 0, 3]\n" + gravity).find("[self_gravity]"),
+            std::string::npos);
+  // A --set that makes the box periodic is refused too.
+  EXPECT_NE(error_of(run + "[box]\nperiodic = [0, 0, 0]\n" + gravity, {"box.periodic=[1,1,1]"})
+                .find("[box] periodic with [self_gravity]"),
+            std::string::npos);
+  const Scene periodic = parse_scene(run + box, "s.toml", ".");
+  ASSERT_TRUE(periodic.box);
+  EXPECT_EQ(periodic.box->periodic[1], 0.5);
+  EXPECT_TRUE(parse_scene(run + gravity, "s.toml", ".").self_gravity);
+  EXPECT_TRUE(
+      parse_scene(run + "[box]\nperiodic = [0, 0, 0]\n" + gravity, "s.toml", ".").self_gravity);
 }
 
 TEST(Scene, MisspeltSectionOrKeyNamesTheKnownOnes) {

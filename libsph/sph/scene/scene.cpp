@@ -379,6 +379,15 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
     throw InputError(name, "[artificial_conductivity] needs [hydro]");
   if (s.run.track_peak_pressure && !s.hydro)
     throw InputError(name, "[run] track_peak_pressure needs [hydro] (pressures come from the EOS)");
+  // Gravity (gravity/gravity.hpp) sums over the particles as they are, with open boundaries:
+  // no periodic images, no Ewald sum. In a periodic box particles near a face would feel
+  // their hydro neighbours across it but their gravity from the far side of the box.
+  if (s.self_gravity && s.box &&
+      std::any_of(s.box->periodic.begin(), s.box->periodic.end(), [](double L) { return L > 0; }))
+    throw InputError(name,
+                     "[box] periodic with [self_gravity]: self-gravity has open "
+                     "boundaries only (no periodic images); drop [self_gravity] or "
+                     "the periodic lengths");
   return s;
 }
 
