@@ -149,6 +149,11 @@ inline double energy_error(const std::vector<DiagnosticsRow>& rows) {
   return worst;
 }
 
+/// energy_error() over a finished run's output folder (its diagnostics.tsv: every step).
+inline double run_energy_error(const std::string& out_dir) {
+  return energy_error(read_diagnostics(out_dir + "/diagnostics.tsv"));
+}
+
 /// The bounds a case states (each with its reason in the test).
 struct StabilityBounds {
   Range rho;              ///< allowed density range, kg/m^3 (or code units)

@@ -59,6 +59,7 @@
 #include "sph/physics/hydro/density.hpp"
 #include "sph/physics/hydro/forces.hpp"
 #include "sph/scene/scene.hpp"
+#include "support/stability_checks.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
@@ -430,10 +431,14 @@ TEST(HydroInterface, ConservesMomentumAndEnergy) {
       integrator::RunOptions ro;
       ro.progress = false;
       const integrator::RunSummary r = integrator::run_scene(sc, ic, ro);
-      std::printf("%s, dt_max %.3f: %ld steps, energy drift %.3e, momentum drift %.2e\n", e, dt,
-                  r.steps, r.energy_drift, r.momentum_drift);
+      // The largest error over every step's diagnostics row, not the end against the start.
+      const double energy = test::run_energy_error(sc.run.output_dir);
+      std::printf(
+          "%s, dt_max %.3f: %ld steps, energy error %.3e (max over steps; end %.3e), "
+          "momentum drift %.2e\n",
+          e, dt, r.steps, energy, r.energy_drift, r.momentum_drift);
       EXPECT_LT(r.momentum_drift, 1e-13);
-      drift[std::string(e) + std::to_string(dt)] = r.energy_drift;
+      drift[std::string(e) + std::to_string(dt)] = energy;
     }
   const double i1 = drift["interface" + std::to_string(0.004)];
   const double i2 = drift["interface" + std::to_string(0.002)];

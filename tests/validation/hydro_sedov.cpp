@@ -14,6 +14,7 @@
 #include "sph/icgen/test_problems_analysis.hpp"
 #include "sph/integrator/simulation.hpp"
 #include "sph/scene/scene.hpp"
+#include "support/stability_checks.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
@@ -67,20 +68,31 @@ Measured run_sedov(std::size_t n_side) {
   // calibrated by the same statistic of the exact solution (sph/icgen/test_problems_analysis).
   const sph::exact::SedovTaylor exact(5.0 / 3.0, 1.0, 1.0);
   const auto blast = sph::icgen::blast_radius(end, centre, exact, 1.0, 1.5);
-  return {peak->r,  blast.radius, blast.raw_mean, blast.exact_mean, summary.energy_drift,
-          summary.momentum_drift, summary.angular_momentum_drift, summary.steps, peak->rho};
+  // Energy: the largest error over every step's diagnostics row, not the end against the start
+  // (summary.energy_drift), which a drift that turns back would pass.
+  const double energy = sph::test::run_energy_error(scene.run.output_dir);
+  return {peak->r,
+          blast.radius,
+          blast.raw_mean,
+          blast.exact_mean,
+          energy,
+          summary.momentum_drift,
+          summary.angular_momentum_drift,
+          summary.steps,
+          peak->rho};
 }
 
 void check_sedov(std::size_t n_side, double peak_tolerance) {
   const sph::exact::SedovTaylor exact(5.0 / 3.0, 1.0, 1.0);
   const double R = exact.shock_radius(kT);
   const Measured m = run_sedov(n_side);
-  std::printf("Sedov %zu^3, %ld steps: R_blast = %.4f (<r>_rho %.4f, exact <r>_rho %.4f), "
-              "R_peak = %.4f, exact R = %.4f; errors %+.2f%% (blast), %+.2f%% (peak); peak "
-              "<rho> = %.3f; energy drift %.2e, momentum %.2e, angular %.2e\n",
-              n_side, m.steps, m.r_blast, m.r_blast_raw, m.r_blast_exact, m.r_peak, R,
-              100 * (m.r_blast / R - 1), 100 * (m.r_peak / R - 1), m.rho_peak, m.energy_drift,
-              m.momentum_drift, m.angular_drift);
+  std::printf(
+      "Sedov %zu^3, %ld steps: R_blast = %.4f (<r>_rho %.4f, exact <r>_rho %.4f), "
+      "R_peak = %.4f, exact R = %.4f; errors %+.2f%% (blast), %+.2f%% (peak); peak "
+      "<rho> = %.3f; energy error (max over steps) %.2e, momentum %.2e, angular %.2e\n",
+      n_side, m.steps, m.r_blast, m.r_blast_raw, m.r_blast_exact, m.r_peak, R,
+      100 * (m.r_blast / R - 1), 100 * (m.r_peak / R - 1), m.rho_peak, m.energy_drift,
+      m.momentum_drift, m.angular_drift);
   // Shock radius within 3% of R = 1.15167 (E t^2/rho0)^(1/5) (issue 3).
   EXPECT_NEAR(m.r_blast, R, 0.03 * R);
   EXPECT_NEAR(m.r_peak, R, peak_tolerance * R);

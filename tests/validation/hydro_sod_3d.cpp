@@ -14,6 +14,7 @@
 #include "sph/icgen/test_problems_analysis.hpp"
 #include "sph/integrator/simulation.hpp"
 #include "sph/scene/scene.hpp"
+#include "support/stability_checks.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
@@ -60,10 +61,13 @@ TEST(HydroSod3D, PeriodicFccLatticeMatchesExactAlongX) {
   const double p_star = sph::icgen::shock_tube_star_pressure(end, exact, w, kGamma, 2 * a);
   const double shock = sph::icgen::shock_tube_shock_position(end, exact, w, a);
   const double shock_exact = 1.0 + exact.right_head * kT;
-  std::printf("Sod 3D, %zu particles, %ld steps: binned L1(rho) = %.5f, p* = %.5f (exact %.5f), "
-              "shock x = %.5f (exact %.5f), energy drift %.2e\n",
-              end.particles.size(), summary.steps, l1, p_star, exact.p_star, shock, shock_exact,
-              summary.energy_drift);
+  // The largest energy error over every step's row, not the end against the start.
+  const double energy = sph::test::run_energy_error(scene.run.output_dir);
+  std::printf(
+      "Sod 3D, %zu particles, %ld steps: binned L1(rho) = %.5f, p* = %.5f (exact %.5f), "
+      "shock x = %.5f (exact %.5f), energy error %.2e (max over steps; end %.2e)\n",
+      end.particles.size(), summary.steps, l1, p_star, exact.p_star, shock, shock_exact, energy,
+      summary.energy_drift);
   // Tolerances: with 10 FCC cells across the dense half's width, h is 0.039 (dense) to
   // 0.078 (sparse), so the captured profile is smeared over ~0.1-0.2 in x. L1 of density in
   // 3D converges as N^-1/3 (VALIDATION.md), four times slower than in 1D; the 1D runs here
@@ -76,7 +80,7 @@ TEST(HydroSod3D, PeriodicFccLatticeMatchesExactAlongX) {
   // 0.039 (mid-level crossing of a shock spread over a few h); measured -0.015.
   EXPECT_NEAR(shock, shock_exact, 0.5 * 1.2348 * 2 * a / std::cbrt(4.0));
   // Energy with the global step: 1e-3 (issue 3).
-  EXPECT_LT(summary.energy_drift, 1e-3);
+  EXPECT_LT(energy, 1e-3);
 }
 
 }  // namespace
