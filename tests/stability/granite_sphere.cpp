@@ -15,7 +15,7 @@
 // makes the outer shells settle and the body ring. A blow-up would show as non-finite values,
 // densities far outside the solid's range, speeds approaching escape or particles flung off.
 // Bounds:
-//  - every value finite in every snapshot (every t_sc / 4);
+//  - every value finite in every snapshot (every t_sc / 16);
 //  - 0.5 rho0 <= rho <= 2 rho0 (rho0 = 2680 kg/m^3; only a runaway leaves this range);
 //  - RMS speed below 5% of the escape speed sqrt(2 G M / R) = 1198 m/s: settling of an
 //    unrelaxed body moves particles by a fraction of the spacing per sound-crossing time,
@@ -24,8 +24,21 @@
 //    planet criterion of VALIDATION.md, 1% of v_esc, is for relaxed bodies);
 //  - no particle beyond 1.1 R from the centre of mass (the outermost shell sits at ~0.95 R;
 //    1.1 R is half a kernel support H ~ 0.3 R further out).
-// Measured: rho/rho0 0.657..1.002, RMS speed at most 1.75e-2 v_esc (t = 0.25 t_sc, then
-// ringing down to ~0.6e-2), r_max 0.947 R, energy drift 8.5e-5.
+//  - pressure: P >= 0 everywhere, and P = 0 for some particles in every snapshot (the floor
+//    acts: the expanded surface layers have a negative Tillotson pressure, A (rho/rho0 - 1)
+//    ~ -1e9 Pa against a thermal part ~ +2e8 Pa at 300 K);
+//  - the interior (r < R/2) mass-weighted mean pressure over the profile's at the same radii,
+//    averaged over the snapshots from t_sc/2 on (every t_sc/16), within 7% of 1: the body is
+//    in hydrostatic balance on average. It rings about that balance (the unrelaxed surface
+//    starts it, and the interior pressure is stiff: 1% in density is 18% of P_c here), with
+//    amplitude 0.29 and a period of ~1.1 t_sc; a mean over 1.36 periods of a sinusoid of
+//    amplitude A is off by at most A sin(0.36 pi) / (1.36 pi) = 0.21 A = 0.061. A 10% error
+//    in G or in the pressure force shifts the balance itself by 10%;
+//  - total energy within 1e-3 of its scale at every step (issue 3's level for the global
+//    step; tree gravity at opening angle 0.5 holds ~1e-3 in the validation gravity runs).
+// Measured: rho/rho0 0.657..1.002, RMS speed at most 1.83e-2 v_esc (t = 0.25 t_sc, then
+// ringing down to ~0.6e-2), r_max 0.947 R, interior pressure ratio 0.74..1.32 with mean
+// 1.0001, energy error 2.4e-5 (max over steps).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -45,6 +58,7 @@
 #include "sph/integrator/simulation.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/scene/scene.hpp"
+#include "support/stability_checks.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
@@ -80,7 +94,7 @@ TEST(GraniteSphere, StaysBoundedForTwoSoundCrossings) {
   test::TempDir dir;
   std::ostringstream text;
   text.precision(17);
-  text << "[run]\nt_end = " << 2 * t_sc << "\nsnapshot_every = " << t_sc / 4
+  text << "[run]\nt_end = " << 2 * t_sc << "\nsnapshot_every = " << t_sc / 16
        << "\ncheckpoint_every = 0\n"
        << "[hydro]\nkernel = \"wendland_c2\"\neta = 1.487\ncfl = 0.2\n"
        << "[artificial_viscosity]\nalpha = 1.5\nbeta = 4.0\nbalsara = true\n"
@@ -93,12 +107,14 @@ TEST(GraniteSphere, StaysBoundedForTwoSoundCrossings) {
   const auto summary = integrator::run_scene(scene, std::move(ic), opt);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+  const double energy = test::run_energy_error(scene.run.output_dir);
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(scene.run.output_dir))
     if (e.path().filename().string().rfind("snapshot_", 0) == 0) files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
-  ASSERT_GE(files.size(), 9u);
-  double worst_rms = 0, worst_r = 0, rho_lo = 1e300, rho_hi = 0;
+  ASSERT_GE(files.size(), 33u);
+  double worst_rms = 0, worst_r = 0, rho_lo = 1e300, rho_hi = 0, P_ratio_sum = 0;
+  int P_ratio_n = 0;
   for (const auto& f : files) {
     const io::Snapshot s = io::read_snapshot(f);
     const auto& p = s.particles;
@@ -129,11 +145,36 @@ TEST(GraniteSphere, StaysBoundedForTwoSoundCrossings) {
     for (std::size_t i = 0; i < n; ++i)
       r_max = std::max(r_max, std::sqrt(std::pow(x.x[i] - cx, 2) + std::pow(x.y[i] - cy, 2) +
                                         std::pow(x.z[i] - cz, 2)));
+    // Pressure: Tillotson's floor (P_min = 0, no tension: ARCHITECTURE.md) holds everywhere
+    // and acts (the expanded cold surface layers, rho/rho0 0.66-0.94, have a negative
+    // Tillotson pressure), and the interior's mass-weighted mean pressure (r < R/2) against the
+    // profile's at the same radii.
+    const auto P = p.real(Field::pressure);
+    double P_in = 0, P_prof = 0, P_lo = 1e300;
+    std::size_t floored = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      P_lo = std::min(P_lo, P[i]);
+      floored += P[i] == 0.0;
+      const double r =
+          std::sqrt(std::pow(x.x[i] - cx, 2) + std::pow(x.y[i] - cy, 2) + std::pow(x.z[i] - cz, 2));
+      if (r < R / 2) {
+        P_in += m[i] * P[i];
+        P_prof += m[i] * profile.at(r).P;
+      }
+    }
+    EXPECT_GE(P_lo, 0.0) << f << ": pressure below Tillotson's floor P_min = 0";
+    EXPECT_GT(floored, 0u) << f << ": no particle at the floor (the surface layers should be)";
+    const double P_ratio = P_in / P_prof;
+    if (s.header.time >= 0.5 * t_sc) {
+      P_ratio_sum += P_ratio;
+      ++P_ratio_n;
+    }
     const double rms = std::sqrt(mv2 / mt);
-    std::printf("t = %7.1f s (%.2f t_sc): rho/rho0 %.3f..%.3f, RMS speed %.2f m/s (%.2e v_esc), "
-                "r_max %.4f R\n",
-                s.header.time, s.header.time / t_sc, lo / rho0, hi / rho0, rms, rms / v_esc,
-                r_max / R);
+    std::printf(
+        "t = %7.1f s (%.2f t_sc): rho/rho0 %.3f..%.3f, RMS speed %.2f m/s (%.2e v_esc), "
+        "r_max %.4f R; P >= %.3g Pa (%zu at the floor), <P>(r < R/2) / profile %.4f\n",
+        s.header.time, s.header.time / t_sc, lo / rho0, hi / rho0, rms, rms / v_esc, r_max / R,
+        P_lo, floored, P_ratio);
     worst_rms = std::max(worst_rms, rms);
     worst_r = std::max(worst_r, r_max);
     rho_lo = std::min(rho_lo, lo);
@@ -141,11 +182,16 @@ TEST(GraniteSphere, StaysBoundedForTwoSoundCrossings) {
   }
   std::printf("granite sphere: profile rho/rho0 %.4f (centre) .. %.4f (surface), P_c = %.3e Pa\n",
               profile.rho_center / rho0, profile.points.back().rho / rho0, profile.P_center);
-  std::printf("granite sphere: %zu particles, R = %.0f km, M = %.3e kg, t_sc = %.1f s, "
-              "v_esc = %.0f m/s; %ld steps in %.1f s wall; worst: rho/rho0 %.3f..%.3f, RMS "
-              "%.2e v_esc, r_max %.4f R; energy drift %.2e\n",
-              n, R / 1e3, M, t_sc, v_esc, summary.steps, wall, rho_lo / rho0, rho_hi / rho0,
-              worst_rms / v_esc, worst_r / R, summary.energy_drift);
+  std::printf(
+      "granite sphere: %zu particles, R = %.0f km, M = %.3e kg, t_sc = %.1f s, "
+      "v_esc = %.0f m/s; %ld steps in %.1f s wall; worst: rho/rho0 %.3f..%.3f, RMS "
+      "%.2e v_esc, r_max %.4f R; energy error (max over steps) %.2e\n",
+      n, R / 1e3, M, t_sc, v_esc, summary.steps, wall, rho_lo / rho0, rho_hi / rho0,
+      worst_rms / v_esc, worst_r / R, energy);
+  std::printf("granite sphere: interior <P> / profile averaged over t >= t_sc/2: %.4f\n",
+              P_ratio_sum / P_ratio_n);
+  EXPECT_NEAR(P_ratio_sum / P_ratio_n, 1.0, 0.07);
+  EXPECT_LT(energy, 1e-3);
   EXPECT_GE(rho_lo, 0.5 * rho0);
   EXPECT_LE(rho_hi, 2.0 * rho0);
   EXPECT_LT(worst_rms, 0.05 * v_esc);

@@ -9,9 +9,12 @@
 // (the tree's root box follows the particles) and isolated debris: a particle with few
 // neighbours grows h until it finds them (h solved with fixed neighbour number), which must
 // neither stall the step nor run away. h_max behaviour: the scene's hydro.h_max is left
-// unbounded (its default), so the test bounds h itself: every h below the extent of the
-// particle cloud (an h larger than the whole domain would mean the h solver lost its
-// neighbours entirely) and the step above the floor.
+// unbounded (its default), so the test checks h itself: every particle's h, isolated debris
+// included, solves h = eta (m / rho)^(1/3) with rho its own kernel sum (the fixed-neighbour-
+// number relation the density loop iterates on, Newton to h_tolerance 1e-4: SWIFT's and
+// Phantom's value, VALIDATION.md) to that tolerance, 1e-4, in every snapshot: an h that
+// stalled, hit a cap or ran away breaks the relation; and every h below the extent of the
+// particle cloud.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -89,21 +92,26 @@ TEST(StabilityHitAndRun, GrazingDifferentiatedBodiesTreeCopes) {
   //    a kernel sum of a few particle masses over a large h, far above 1 kg/m^3;
   //  - u in [0, 1e7 J/kg]: the start is ~1e5 J/kg (300 K); the impact's specific kinetic
   //    energy is (2 km/s)^2 / 2 = 2e6 J/kg, 5x margin;
-  //  - dt >= 0.01 s: the gravity step f sqrt(eps / |a|) ~ 0.025 sqrt(1e5 m / 1 m/s^2) ~ 8 s
-  //    and the CFL step ~ 0.4 H / v_sig ~ 40 s; isolated debris must not drag it down;
-  //  - energy (kinetic + internal + potential) within 2e-2 of the initial |E| scale: tree
-  //    gravity at theta 0.5 plus the global step; the validation gravity runs hold ~1e-3.
+  //  - dt >= 1 s: the gravity step f sqrt(eps / |a|) ~ 0.025 sqrt(1e5 m / 1 m/s^2) ~ 8 s
+  //    and the CFL step ~ 0.4 H / v_sig ~ 40 s; isolated debris must not drag it down by
+  //    more than the factor 8 a contact shock's signal speed can (v_sig ~ 3 c at 1.5 v_esc);
+  //  - energy (kinetic + internal + potential) within 1e-3 of the initial |E| scale at every
+  //    step: issue 3's level for the global step, which the validation gravity runs hold with
+  //    tree gravity at theta 0.5 (VALIDATION.md: tree forces within ~1e-2 per component, whose
+  //    work errors largely cancel over a run). Measured 3.4e-4; with 1500 + 500 particles
+  //    the same case gives 4.3e-3 (dt_min 11 s, h relation 2e-8): the error grows with N
+  //    here, not understood yet (issue 27 report), so N stays at the case's 400.
   test::StabilityBounds b;
   b.rho = {1.0, 23.5e3};
   b.u = {0.0, 1e7};
-  b.dt_floor = 0.01;
-  b.energy_bound = 2e-2;
+  b.dt_floor = 1.0;
+  b.energy_bound = 1e-3;
   b.snapshot_every = t_end / 4;
   b.t_end = t_end;
   const auto rec = test::check_run(scene.run.output_dir, b);
 
   // Tree and h: the particle cloud's extent at the end, and the largest h against it.
-  double extent0 = 0, extent = 0, h_max = 0, h_max_first = 0;
+  double extent0 = 0, extent = 0, h_max = 0, h_max_first = 0, h_relation = 0;
   const auto files = test::snapshot_files(scene.run.output_dir);
   for (std::size_t k = 0; k < files.size(); ++k) {
     const io::Snapshot s = io::read_snapshot(files[k]);
@@ -124,14 +132,22 @@ TEST(StabilityHitAndRun, GrazingDifferentiatedBodiesTreeCopes) {
     extent = e;
     h_max = std::max(h_max, hm);
     EXPECT_LT(hm, e) << files[k] << ": h beyond the whole particle cloud";
+    const auto h = s.particles.real(Field::smoothing_length), m = s.particles.real(Field::mass);
+    const auto rho = s.particles.real(Field::density);
+    double worst = 0;
+    for (std::size_t i = 0; i < s.particles.size(); ++i)
+      worst = std::max(worst, std::abs(h[i] / (1.487 * std::cbrt(m[i] / rho[i])) - 1));
+    h_relation = std::max(h_relation, worst);
+    EXPECT_LT(worst, 1e-4) << files[k] << ": h does not solve h = eta (m/rho)^(1/3)";
   }
-  std::printf("hit-and-run %zu particles (R_t %.0f km, R_i %.0f km, contact at %.0f s, t_end "
-              "%.0f s): %ld steps, %.1f s wall; rho %.3g..%.3g, u %.3g..%.3g, dt_min %.3g s, "
-              "energy error %.2e (summary %.2e); extent %.0f -> %.0f km; h_max %.0f km (start "
-              "%.0f km, IC %.0f km)\n",
-              n, R_t / 1e3, R_i / 1e3, t_end - 4000.0, t_end, summary.steps, wall, rec.rho.lo,
-              rec.rho.hi, rec.u.lo, rec.u.hi, rec.dt_min, rec.energy_error, summary.energy_drift,
-              extent0 / 1e3, extent / 1e3, h_max / 1e3, h_max_first / 1e3, h0_max / 1e3);
+  std::printf(
+      "hit-and-run %zu particles (R_t %.0f km, R_i %.0f km, contact at %.0f s, t_end "
+      "%.0f s): %ld steps, %.1f s wall; rho %.3g..%.3g, u %.3g..%.3g, dt_min %.3g s, "
+      "energy error %.2e (summary %.2e); extent %.0f -> %.0f km; h_max %.0f km (start "
+      "%.0f km, IC %.0f km); worst |h / eta (m/rho)^(1/3) - 1| %.1e\n",
+      n, R_t / 1e3, R_i / 1e3, t_end - 4000.0, t_end, summary.steps, wall, rec.rho.lo, rec.rho.hi,
+      rec.u.lo, rec.u.hi, rec.dt_min, rec.energy_error, summary.energy_drift, extent0 / 1e3,
+      extent / 1e3, h_max / 1e3, h_max_first / 1e3, h0_max / 1e3, h_relation);
   // Debris flung far: the cloud has grown (the bodies separate after the graze).
   EXPECT_GT(extent, 1.5 * extent0);
   // h stays bounded: below half the final extent (measured far below; isolated particles
