@@ -6,10 +6,18 @@
 // defined), the mean density error of the placed and of the relaxed body, for each estimate.
 // Asserted: the relaxed RMS speed criterion (< 1% v_esc) for both, and that the interface
 // estimate brings both shells next to the core-mantle boundary closer to the profile than the
-// standard one does, and within 1% of it. The issue's 1% criterion over every shell but the
-// outermost is reported, not asserted: the shells just below the surface stay above it with
-// either estimate (measured: 2000 particles +1.8% and +4.1%, 5000 particles +3.1%; a free
-// surface, which the interface estimate leaves as the standard one has it).
+// standard one does, and within 1% of it. The relax criterion (issue 6 note, relax.hpp's
+// interior shells): every shell more than one kernel support H from the free surface and from
+// every layer boundary within 1% of the profile, asserted on the body relaxed with the
+// interface estimate (what `icgen body --relax` makes), and at least one such shell must
+// exist, so that the check has something to check. Measured: 2/2 at 2000, 4/4 at 5000. Not
+// asserted, printed: the standard estimate (0/2 and 3/4: its smoothed core-mantle jump
+// squeezes the core, centre +1.5%, ARCHITECTURE.md "Known limits") and the placed, unrelaxed
+// body (0/4 at 5000, 12/16 at 50000: SEA's sparse centre reads -14% to -16% before
+// settling). The 1% over every shell but the outermost is reported, not asserted: the shells
+// just below the surface stay above it with either estimate (measured, interface: worst
+// shell +4.3% at 2000 and +3.4% at 5000 particles; a free surface, which the interface
+// estimate leaves as the standard one has it).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -28,13 +36,25 @@ namespace {
 using namespace sph;
 using namespace sph::icgen;
 
-const Profile& mars() { return test::mars_profile(); }
+const Profile& mars() {
+  return test::mars_profile();
+}
 
 void print_shells(const char* what, const ShellQuality& q) {
   std::printf("  %-34s", what);
   for (std::size_t k = 0; k < q.radius.size(); ++k)
     std::printf(" %5.0f:%d:%+6.2f", q.radius[k] / 1e3, q.layer[k], 100 * q.error[k]);
-  std::printf("\n");
+  std::printf(
+      "\n  %-34s interior shells (> H from surface and layer boundaries) within 1%%: "
+      "%zu/%zu\n",
+      "", q.interior_within, q.interior_checked);
+}
+
+// The relax criterion: every interior shell within 1% (shell_density_quality was given 0.01).
+void expect_interior_within(const ShellQuality& q, const char* what) {
+  EXPECT_GE(q.interior_checked, 1u) << what << ": no shell more than H from the boundaries";
+  EXPECT_EQ(q.interior_within, q.interior_checked)
+      << what << ": an interior shell is more than 1% off the profile";
 }
 
 // The two checked shells on either side of the core-mantle boundary: the last of layer 0 and
@@ -85,6 +105,7 @@ void compare(std::size_t n) {
       "standard %+.2f%%, interface %+.2f%% (criterion 1%%: %s)\n",
       100 * si, 100 * so, 100 * fi, 100 * fo, 100 * s.report.after.worst_error,
       100 * f.report.after.worst_error, f.report.density_met ? "met" : "NOT met");
+  expect_interior_within(f.report.after, "relaxed, interface estimate");
   EXPECT_TRUE(s.report.rms_met);
   EXPECT_TRUE(f.report.rms_met);
   EXPECT_LT(std::abs(fi), std::abs(si));
