@@ -172,11 +172,12 @@ NohMeasured run_noh(std::size_t n_side) {
     }
   }
   m.rho_shell = n > 0 ? sum / static_cast<double>(n) : 0;
-  std::printf("Noh 3D, %zu cells across, %zu particles, %ld steps: peak shell <rho> = %.2f at "
-              "r = %.3f (exact 64 behind r = 0.2: error %.0f%%), <rho> in 0.1 < r < 0.2 = %.2f, "
-              "pre-shock error %.1f%%, energy drift %.2e\n",
-              n_side, m.particles, m.steps, m.rho_peak, m.r_peak, 100 * (m.rho_peak / 64 - 1),
-              m.rho_shell, 100 * m.pre_shock_error, m.energy_drift);
+  std::printf(
+      "Noh 3D, %zu cells across, %zu particles, %ld steps: peak shell <rho> = %.2f at "
+      "r = %.3f (exact 64 behind r = 0.2: error %.0f%%), <rho> in 0.1 < r < 0.2 = %.2f, "
+      "pre-shock error %.1f%%, energy error (max over steps) %.2e\n",
+      n_side, m.particles, m.steps, m.rho_peak, m.r_peak, 100 * (m.rho_peak / 64 - 1), m.rho_shell,
+      100 * m.pre_shock_error, m.energy_drift);
   return m;
 }
 
