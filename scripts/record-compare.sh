@@ -47,7 +47,8 @@ run_case() {
     qd-scan) OUT=$out bash "$root/samples/planetesimal-disruption/scan.sh" ;;
     comet-on-ice) OUT=$out bash "$root/samples/comet-on-ice/run.sh" ;;
     sod3d)
-      "$ICGEN" sod --dimension 3 -o "$out/ic.h5"
+      # 9 n^3 with n = 12 (the box's 0.5 sides need H < 0.25: 576 particles are too few).
+      "$ICGEN" sod --dimension 3 --particles 15552 --gamma 1.6666666666666667 -o "$out/ic.h5"
       "$SPHRUN" "$root/samples/sod/scene3d.toml" --ic "$out/ic.h5" --out "$out/run" --quiet ;;
     noh)
       "$ICGEN" noh --particles 8000 -o "$out/ic.h5"
@@ -69,11 +70,15 @@ run_case() {
 
 for c in $cases; do
   start=$(date +%s)
-  if run_case "$c" > "$record/$c.log" 2>&1; then
-    echo "record-compare: $c recorded in $(( $(date +%s) - start )) s"
-  else
+  # A subshell outside any if/&&/|| keeps set -e in force inside run_case.
+  set +e
+  (set -e; run_case "$c") > "$record/$c.log" 2>&1
+  rc=$?
+  set -e
+  if [ $rc -ne 0 ]; then
     echo "record-compare: $c FAILED (see $record/$c.log)" >&2; exit 1
   fi
+  echo "record-compare: $c recorded in $(( $(date +%s) - start )) s"
   # Keep the outputs that carry results; drop pictures and ParaView files (derived, large).
   find "$record/$c" -type f \( -name '*.png' -o -name '*.vtu' -o -name '*.pvd' \) -delete
 done
