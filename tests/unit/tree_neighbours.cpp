@@ -103,25 +103,25 @@ std::vector<std::vector<std::uint32_t>> from_walk(const NeighbourSearch& ns, sph
   std::vector<std::vector<std::uint32_t>> out(x.x.size());
   const Boundary& b = ns.boundary();
   std::size_t bad = 0;
-  ns.for_each_group(mode, [&](std::uint32_t first, std::uint32_t last,
-                              std::span<const std::uint32_t> cand) {
-    // Candidates are unique and ascending.
-    if (!std::is_sorted(cand.begin(), cand.end()) ||
-        std::adjacent_find(cand.begin(), cand.end()) != cand.end()) {
+  ns.for_each_group(
+      mode, [&](std::uint32_t first, std::uint32_t last, std::span<const std::uint32_t> cand) {
+        // Candidates are unique and ascending.
+        if (!std::is_sorted(cand.begin(), cand.end()) ||
+            std::adjacent_find(cand.begin(), cand.end()) != cand.end()) {
 #pragma omp atomic
-      ++bad;
-    }
-    for (std::uint32_t i = first; i < last; ++i) {
-      const double hi = factor * h[i];
-      for (const std::uint32_t j : cand) {
-        const double dx = b.min_image(x.x[i] - x.x[j], 0);
-        const double dy = b.min_image(x.y[i] - x.y[j], 1);
-        const double dz = b.min_image(x.z[i] - x.z[j], 2);
-        const double r = mode == NeighbourMode::gather ? hi : std::max(hi, factor * h[j]);
-        if (dx * dx + dy * dy + dz * dz < r * r) out[i].push_back(j);
-      }
-    }
-  });
+          ++bad;
+        }
+        for (std::uint32_t i = first; i < last; ++i) {
+          const double hi = factor * h[i];
+          for (const std::uint32_t j : cand) {
+            const double dx = b.min_image(x.x[i] - x.x[j], 0);
+            const double dy = b.min_image(x.y[i] - x.y[j], 1);
+            const double dz = b.min_image(x.z[i] - x.z[j], 2);
+            const double r = mode == NeighbourMode::gather ? hi : std::max(hi, factor * h[j]);
+            if (dx * dx + dy * dy + dz * dz < r * r) out[i].push_back(j);
+          }
+        }
+      });
   violations = bad;
   return out;
 }
@@ -163,20 +163,19 @@ TEST_P(TreeVsBrute, NeighbourSetsEqualBruteForceExactly) {
   check_equal(p, b, c.mode);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllCases, TreeVsBrute,
-    ::testing::Values(Case{Dist::uniform, false, NeighbourMode::gather},
-                      Case{Dist::uniform, false, NeighbourMode::symmetric},
-                      Case{Dist::uniform, true, NeighbourMode::gather},
-                      Case{Dist::uniform, true, NeighbourMode::symmetric},
-                      Case{Dist::plummer, false, NeighbourMode::gather},
-                      Case{Dist::plummer, false, NeighbourMode::symmetric},
-                      Case{Dist::plummer, true, NeighbourMode::gather},
-                      Case{Dist::plummer, true, NeighbourMode::symmetric},
-                      Case{Dist::two_bodies, false, NeighbourMode::gather},
-                      Case{Dist::two_bodies, false, NeighbourMode::symmetric},
-                      Case{Dist::two_bodies, true, NeighbourMode::gather},
-                      Case{Dist::two_bodies, true, NeighbourMode::symmetric}));
+INSTANTIATE_TEST_SUITE_P(AllCases, TreeVsBrute,
+                         ::testing::Values(Case{Dist::uniform, false, NeighbourMode::gather},
+                                           Case{Dist::uniform, false, NeighbourMode::symmetric},
+                                           Case{Dist::uniform, true, NeighbourMode::gather},
+                                           Case{Dist::uniform, true, NeighbourMode::symmetric},
+                                           Case{Dist::plummer, false, NeighbourMode::gather},
+                                           Case{Dist::plummer, false, NeighbourMode::symmetric},
+                                           Case{Dist::plummer, true, NeighbourMode::gather},
+                                           Case{Dist::plummer, true, NeighbourMode::symmetric},
+                                           Case{Dist::two_bodies, false, NeighbourMode::gather},
+                                           Case{Dist::two_bodies, false, NeighbourMode::symmetric},
+                                           Case{Dist::two_bodies, true, NeighbourMode::gather},
+                                           Case{Dist::two_bodies, true, NeighbourMode::symmetric}));
 
 // Periodic with neighbours reaching across every face, edge and corner: large h in a small
 // uniform set, so most pairs go through images.
@@ -231,7 +230,8 @@ TEST(TreeNeighbours, UnsortedAndRefitAreStillExact) {
   for (auto& v : hs) v *= 0.8;
   ns.update_support(h, factor);
   const auto walk2 = from_walk(ns, x, h, factor, NeighbourMode::symmetric, violations);
-  EXPECT_EQ(walk2, brute_force_neighbours(x, h, factor, NeighbourMode::symmetric, Boundary::open()));
+  EXPECT_EQ(walk2,
+            brute_force_neighbours(x, h, factor, NeighbourMode::symmetric, Boundary::open()));
 }
 
 TEST(TreeNeighbours, NeighboursOfPointMatchesBruteForce) {
@@ -286,11 +286,11 @@ TEST(TreeNeighbours, EmptyAndTinySets) {
     NeighbourSearch ns;
     ns.build(x, h, 2.0);
     std::size_t groups = 0, violations = 0;
-    ns.for_each_group(NeighbourMode::gather, [&](std::uint32_t, std::uint32_t,
-                                                 std::span<const std::uint32_t>) {
+    ns.for_each_group(NeighbourMode::gather,
+                      [&](std::uint32_t, std::uint32_t, std::span<const std::uint32_t>) {
 #pragma omp atomic
-      ++groups;
-    });
+                        ++groups;
+                      });
     EXPECT_EQ(groups, ns.group_count());
     EXPECT_EQ(from_walk(ns, x, h, 2.0, NeighbourMode::gather, violations),
               brute_force_neighbours(x, h, 2.0, NeighbourMode::gather, Boundary::open()));
