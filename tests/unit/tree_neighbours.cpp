@@ -5,6 +5,11 @@
 // bounds). Distributions: uniform, Plummer (strongly clustered: density contrast ~1e4 between
 // centre and the outer particles) and two separated bodies; variable h; gather and symmetric
 // modes; open and periodic boundaries; sorted, drifted (refit) and unsorted orders.
+// The check's own distance test takes its minimum image from the test (support/independent_sph.hpp,
+// the shortest of d - L, d, d + L), not from Boundary::min_image, which the walk and the
+// brute-force twin use: a minimum-image bug in the library makes the sets differ. The two
+// constructions give bit-identical separations (one subtraction of L, or none), so the exact
+// comparison stays exact.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,6 +24,7 @@
 #include "sph/core/particles.hpp"
 #include "sph/core/sfc.hpp"
 #include "sph/tree/neighbour_search.hpp"
+#include "support/independent_sph.hpp"
 
 namespace {
 
@@ -30,6 +36,11 @@ using sph::tree::NeighbourMode;
 using sph::tree::NeighbourSearch;
 
 constexpr double pi = 3.14159265358979323846;
+
+// The test's minimum image along axis c (not Boundary::min_image).
+double own_image(const Boundary& b, double d, int c) {
+  return sph::test::own_min_image(d, b.periodic[c], b.length[c]);
+}
 
 // Uniform point in the unit ball.
 std::array<double, 3> in_ball(std::mt19937_64& rng) {
@@ -114,9 +125,9 @@ std::vector<std::vector<std::uint32_t>> from_walk(const NeighbourSearch& ns, sph
         for (std::uint32_t i = first; i < last; ++i) {
           const double hi = factor * h[i];
           for (const std::uint32_t j : cand) {
-            const double dx = b.min_image(x.x[i] - x.x[j], 0);
-            const double dy = b.min_image(x.y[i] - x.y[j], 1);
-            const double dz = b.min_image(x.z[i] - x.z[j], 2);
+            const double dx = own_image(b, x.x[i] - x.x[j], 0);
+            const double dy = own_image(b, x.y[i] - x.y[j], 1);
+            const double dz = own_image(b, x.z[i] - x.z[j], 2);
             const double r = mode == NeighbourMode::gather ? hi : std::max(hi, factor * h[j]);
             if (dx * dx + dy * dy + dz * dz < r * r) out[i].push_back(j);
           }
@@ -249,8 +260,8 @@ TEST(TreeNeighbours, NeighboursOfPointMatchesBruteForce) {
       const double radius = 0.02 + 0.2 * u(rng);
       std::vector<std::uint32_t> expect;
       for (std::uint32_t j = 0; j < p.size(); ++j) {
-        const double dx = b.min_image(q[0] - x.x[j], 0), dy = b.min_image(q[1] - x.y[j], 1),
-                     dz = b.min_image(q[2] - x.z[j], 2);
+        const double dx = own_image(b, q[0] - x.x[j], 0), dy = own_image(b, q[1] - x.y[j], 1),
+                     dz = own_image(b, q[2] - x.z[j], 2);
         if (dx * dx + dy * dy + dz * dz < radius * radius) expect.push_back(j);
       }
       EXPECT_EQ(ns.neighbours_of(q, radius), expect) << "periodic " << periodic;
