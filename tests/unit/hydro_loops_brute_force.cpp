@@ -16,6 +16,12 @@
 //            + 1/2 sum_j m_j Pi_ij v_ij . (grad W(h_i) + grad W(h_j))/2
 //            + sum_j m_j alpha_u v_sig^u (u_i - u_j)/rho_ij r_hat . (grad W(h_i) + grad W(h_j))/2,
 // with pair means h_ij, c_ij, rho_ij and the mean Balsara factor in Pi_ij.
+// Interface estimate ([hydro] density_estimate = "interface", interface.hpp), with two
+// materials of 2.5x different density: rho_i = S_i / (1 - F_i), S_i the same-material sum,
+// F_i = sum_{j foreign} m_j W_ij(h_i) / rho_j (solved here by Jacobi sweeps to 1e-15),
+// Omega_i = 1 + h_i/(3 rho_i) (dS_i/dh + rho_i dF_i/dh)/(1 - F_i); h, div v, curl v those of
+// the standard sums; and a pair of different materials takes P_i/(Omega_i rho_i rho_j) and
+// P_j/(Omega_j rho_i rho_j) (Wadsley, Keller & Quinn 2017) in the force and in du/dt.
 //
 // Tolerances.
 //  - Sums (rho, Omega, div v, curl v, a, du/dt): |library - twin| <= 1e-12 S_i, where S_i is
@@ -31,6 +37,17 @@
 //    stopping criterion (Newton steps of relative size <= h_tolerance; the step after the
 //    last would be smaller still).
 //  - Signal velocity (a max of few-operation values): 1e-12 relative; neighbour counts exact.
+//  - Interface densities: the library stops its Jacobi sweeps when no density changed by more
+//    than delta = interface_sweep_tolerance (1e-6) in the last one. It starts, as the twin
+//    does, from the standard densities (the density field holds no plausible warm start here),
+//    so both run the same sequence, and the library's iterate is off the fixed point by at most
+//    the sum of the changes still to come. The sweeps oscillate (a denser foreign neighbour
+//    lowers F_i and so rho_i: a negative eigenvalue), so the changes shrink every other sweep;
+//    with r1 and r2 the largest ratios of changes one and two sweeps apart in the tail of the
+//    twin's own sequence, that sum is <= delta (r1 + r2 + r1 r2 + r2^2 + ...) =
+//    e = delta (r1 + r2)/(1 - r2) (relative), plus round-off. Omega_i depends on rho_i, the foreign
+//    rho_j (each off by <= e) and 1/(1 - F_i) (off by <= k e, k = F_i/(1 - F_i), at most 9 where
+//    1 - F_i is floored at 0.1): within (2 + k) e of its |terms| sum.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -39,6 +56,8 @@
 #include <cstdint>
 #include <iostream>
 #include <random>
+#include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -46,6 +65,7 @@
 #include "sph/core/sfc.hpp"
 #include "sph/physics/hydro/density.hpp"
 #include "sph/physics/hydro/forces.hpp"
+#include "sph/physics/hydro/interface.hpp"
 #include "sph/scene/scene.hpp"
 #include "sph/tree/neighbour_search.hpp"
 #include "support/independent_sph.hpp"
@@ -73,11 +93,15 @@ double norm(const Vec& a) {
 // periodic unit box. Masses vary by 3x, first-guess h by 2x around eta (m/rho_mean)^(1/3);
 // velocities of the order of the sound speed (so that many pairs approach and viscosity
 // acts), and u varied so that pressures differ (conductivity acts).
-Particles make_set(bool periodic, std::size_t n, double eta, std::uint64_t seed) {
+// With two_materials, particles with x < 0 (ball) or x < 1/2 (box) are material 1, the others
+// material 2 with 2.5x the mass (so 2.5x the density: an interface across the set).
+Particles make_set(bool periodic, std::size_t n, double eta, std::uint64_t seed,
+                   bool two_materials) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0), s(-1.0, 1.0);
   Particles p(n);
   sph::test::require_hydro_fields(p);
+  p.require(Field::material_id);
   auto x = p.vec(Field::position);
   auto v = p.vec(Field::velocity);
   const double volume = periodic ? 1.0 : 4.0 / 3.0 * pi;
@@ -92,10 +116,13 @@ Particles make_set(bool periodic, std::size_t n, double eta, std::uint64_t seed)
       for (int c = 0; c < 3; ++c) x[c][i] = r * d[c];
     }
     for (int c = 0; c < 3; ++c) v[c][i] = s(rng);
-    const double m = (0.5 + u(rng)) / static_cast<double>(n);
-    p.real(Field::mass)[i] = m;
-    p.real(Field::smoothing_length)[i] =
-        eta * std::cbrt(m * volume) * (0.7 + 0.7 * u(rng));  // rho_mean ~ 1/volume
+    const bool second = two_materials && x[0][i] >= (periodic ? 0.5 : 0.0);
+    p.integer(Field::material_id)[i] = second ? 2 : 1;
+    const double m_base = (0.5 + u(rng)) / static_cast<double>(n);
+    p.real(Field::mass)[i] = (second ? 2.5 : 1.0) * m_base;
+    // First guess from the number density n/volume (material 2 is denser by its mass, not by
+    // its spacing, so its h is that of material 1).
+    p.real(Field::smoothing_length)[i] = eta * std::cbrt(m_base * volume) * (0.7 + 0.7 * u(rng));
     p.real(Field::internal_energy)[i] = 0.5 + u(rng);
   }
   sph::sort_by_morton(p);
@@ -104,13 +131,74 @@ Particles make_set(bool periodic, std::size_t n, double eta, std::uint64_t seed)
 
 // ---- the density twin ---------------------------------------------------------------------
 struct DensityTwin {
+  std::vector<double> rho_standard;  // the standard sum, from which h is solved
   std::vector<double> rho, omega, div, curl;
   std::vector<double> omega_scale, div_scale, curl_scale;  // S_i of the header
   std::vector<std::int64_t> count;
-  std::size_t bounded = 0;  // particles at the Omega bound
+  std::size_t bounded = 0;        // particles at the Omega bound
+  double k = 0;                   // interface: max F/(1 - F)
+  double ratio1 = 0, ratio2 = 0;  // interface: the sweeps' ratios of changes (see the header)
+  std::size_t interface_particles = 0, floored = 0;
 };
 
-DensityTwin density_twin(const Particles& p, const Boundary& b) {
+// The interface estimate from per-particle sums S_i, dS_i/dh, and foreign terms (j, m_j W_ij,
+// m_j dW_ij/dh): Jacobi sweeps rho_i <- S_i / (1 - F_i) from the standard densities until no
+// density changes by more than 1e-14 (the fixed point to round-off).
+struct Foreign {
+  std::size_t j;
+  double mw, mdw;
+};
+void interface_twin(DensityTwin& t, std::span<const double> h, const std::vector<double>& same,
+                    const std::vector<double>& same_dh,
+                    const std::vector<std::vector<Foreign>>& foreign) {
+  const std::size_t n = h.size();
+  // The library's stated safeguard: 1 - F_i is floored at interface_min_fraction (0.1).
+  const double floor = sph::physics::interface_min_fraction;
+  std::vector<double> rho = t.rho_standard, next(n);
+  std::vector<double> changes;
+  for (int sweep = 0; sweep < 1000; ++sweep) {
+    double change = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (foreign[i].empty()) {
+        next[i] = rho[i];
+        continue;
+      }
+      double F = 0;
+      for (const Foreign& f : foreign[i]) F += f.mw / rho[f.j];
+      next[i] = same[i] / std::max(1 - F, floor);
+      change = std::max(change, std::abs(next[i] / rho[i] - 1));
+    }
+    rho.swap(next);
+    // The contraction, while the changes are well above round-off.
+    // The tail's ratios of successive changes, one sweep and two sweeps apart, while the
+    // changes are small (< 1e-4, the asymptotic regime) but well above round-off.
+    if (change < 1e-4 && change > 1e-12 && sweep >= 2) {
+      t.ratio1 = std::max(t.ratio1, change / changes.back());
+      t.ratio2 = std::max(t.ratio2, change / changes[changes.size() - 2]);
+    }
+    changes.push_back(change);
+    if (change < 1e-14) break;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (foreign[i].empty()) continue;
+    ++t.interface_particles;
+    double F = 0, dF = 0, dF_abs = 0;
+    for (const Foreign& f : foreign[i]) {
+      F += f.mw / rho[f.j];
+      dF += f.mdw / rho[f.j];
+      dF_abs += std::abs(f.mdw) / rho[f.j];
+    }
+    t.k = std::max(t.k, std::min(F, 1 - floor) / std::max(1 - F, floor));
+    t.floored += 1 - F < floor ? 1 : 0;
+    const double left = std::max(1 - F, floor);
+    t.rho[i] = rho[i];
+    const double om = 1 + h[i] / (3 * rho[i]) * (same_dh[i] + rho[i] * dF) / left;
+    t.omega[i] = om > 0.2 ? om : 1.0;  // the library's bound, as for the standard Omega
+    t.omega_scale[i] = 1 + h[i] / (3 * rho[i]) * (std::abs(same_dh[i]) + rho[i] * dF_abs) / left;
+  }
+}
+
+DensityTwin density_twin(const Particles& p, const Boundary& b, bool interface) {
   const std::size_t n = p.size();
   const auto x = p.vec(Field::position);
   const auto v = p.vec(Field::velocity);
@@ -120,6 +208,9 @@ DensityTwin density_twin(const Particles& p, const Boundary& b) {
   for (auto* a : {&t.rho, &t.omega, &t.div, &t.curl, &t.omega_scale, &t.div_scale, &t.curl_scale})
     a->assign(n, 0.0);
   t.count.assign(n, 0);
+  const auto mat = p.integer(Field::material_id);
+  std::vector<double> same(n, 0.0), same_dh(n, 0.0);
+  std::vector<std::vector<Foreign>> foreign(n);
   for (std::size_t i = 0; i < n; ++i) {
     double rho = 0, drho_dh = 0, drho_dh_abs = 0, div = 0, div_abs = 0, curl_abs = 0;
     Vec curl{0, 0, 0};
@@ -133,10 +224,17 @@ DensityTwin density_twin(const Particles& p, const Boundary& b) {
       const double r = norm(d);
       if (!(r < H)) continue;
       ++t.count[i];
-      rho += m[j] * OwnWendlandC2::W(r, h[i]);
+      const double mw = m[j] * OwnWendlandC2::W(r, h[i]);
       const double dwdh = m[j] * OwnWendlandC2::dWdh(r, h[i]);
+      rho += mw;
       drho_dh += dwdh;
       drho_dh_abs += std::abs(dwdh);
+      if (mat[j] == mat[i]) {
+        same[i] += mw;
+        same_dh[i] += dwdh;
+      } else {
+        foreign[i].push_back({j, mw, dwdh});
+      }
       if (j == i) continue;
       Vec gW;  // grad_i W_ij(h_i) = dW/dr r_ij / r
       const double g = OwnWendlandC2::dWdr(r, h[i]) / r;
@@ -161,6 +259,8 @@ DensityTwin density_twin(const Particles& p, const Boundary& b) {
     t.div_scale[i] = div_abs / (om * rho);
     t.curl_scale[i] = curl_abs / (om * rho);
   }
+  t.rho_standard = t.rho;
+  if (interface) interface_twin(t, h, same, same_dh, foreign);
   return t;
 }
 
@@ -172,9 +272,10 @@ struct ForceTwin {
 };
 
 // From the library's density-loop fields (checked by the density twin) and P, c.
-ForceTwin force_twin(const Particles& p, const Boundary& b,
-                     const sph::scene::ArtificialViscosityConfig& av,
-                     const sph::scene::ArtificialConductivityConfig& ac) {
+// Viscosity and conductivity as the ForceConfig gives them (null: off).
+ForceTwin force_twin(const Particles& p, const Boundary& b, const sph::physics::ForceConfig& fc) {
+  const bool interface = fc.hydro->density_estimate == sph::scene::DensityEstimate::interface;
+  const auto mat = p.integer(Field::material_id);
   const std::size_t n = p.size();
   const auto x = p.vec(Field::position);
   const auto v = p.vec(Field::velocity);
@@ -194,10 +295,9 @@ ForceTwin force_twin(const Particles& p, const Boundary& b,
   t.du_scale.assign(n, 0);
   t.vsig.assign(n, 0);
   auto balsara = [&](std::size_t i) {
-    return av.balsara ? sph::test::balsara_formula(dv[i], cv[i], cs[i], h[i]) : 1.0;
+    return fc.viscosity->balsara ? sph::test::balsara_formula(dv[i], cv[i], cs[i], h[i]) : 1.0;
   };
   for (std::size_t i = 0; i < n; ++i) {
-    const double Ai = P[i] / (om[i] * rho[i] * rho[i]);
     double vsig = 2 * cs[i];  // the library's floor for a particle without approaching pairs
     for (std::size_t j = 0; j < n; ++j) {
       if (j == i) continue;
@@ -210,7 +310,10 @@ ForceTwin force_twin(const Particles& p, const Boundary& b,
       const double Hi = OwnWendlandC2::gamma() * h[i], Hj = OwnWendlandC2::gamma() * h[j];
       if (!(r < std::max(Hi, Hj))) continue;
       ++t.pairs;
-      const double Aj = P[j] / (om[j] * rho[j] * rho[j]);
+      // P/(Omega rho^2), or P/(Omega rho_i rho_j) across materials (interface estimate).
+      const bool cross = interface && mat[i] != mat[j];
+      const double Ai = P[i] / (om[i] * rho[i] * (cross ? rho[j] : rho[i]));
+      const double Aj = P[j] / (om[j] * rho[j] * (cross ? rho[i] : rho[j]));
       const double dWi = OwnWendlandC2::dWdr(r, h[i]), dWj = OwnWendlandC2::dWdr(r, h[j]);
       Vec gi, gj, gm;
       for (int c = 0; c < 3; ++c) {
@@ -220,14 +323,19 @@ ForceTwin force_twin(const Particles& p, const Boundary& b,
       }
       const double w = dot(vij, d);
       const double rho_ij = 0.5 * (rho[i] + rho[j]);
-      const double Pi =
-          sph::test::monaghan_formula(w, r * r, 0.5 * (h[i] + h[j]), 0.5 * (cs[i] + cs[j]), rho_ij,
-                                      av.alpha, av.beta, 0.5 * (balsara(i) + balsara(j)));
+      const double Pi = fc.viscosity ? sph::test::monaghan_formula(
+                                           w, r * r, 0.5 * (h[i] + h[j]), 0.5 * (cs[i] + cs[j]),
+                                           rho_ij, fc.viscosity->alpha, fc.viscosity->beta,
+                                           0.5 * (balsara(i) + balsara(j)))
+                                     : 0.0;
       for (int c = 0; c < 3; ++c) t.a[i][c] -= m[j] * (Ai * gi[c] + Aj * gj[c] + Pi * gm[c]);
       t.a_scale[i] +=
           m[j] * (std::abs(Ai) * norm(gi) + std::abs(Aj) * norm(gj) + std::abs(Pi) * norm(gm));
-      const double cond = ac.alpha_u * sph::test::conductivity_formula(P[i], P[j], rho_ij) *
-                          (u[i] - u[j]) / rho_ij * dot(d, gm) / r;
+      const double cond = fc.conductivity
+                              ? fc.conductivity->alpha_u *
+                                    sph::test::conductivity_formula(P[i], P[j], rho_ij) *
+                                    (u[i] - u[j]) / rho_ij * dot(d, gm) / r
+                              : 0.0;
       const double e[3] = {Ai * dot(vij, gi), 0.5 * Pi * dot(vij, gm), cond};
       for (const double term : e) {
         t.du[i] += m[j] * term;
@@ -242,6 +350,7 @@ ForceTwin force_twin(const Particles& p, const Boundary& b,
 
 struct Case {
   bool periodic;
+  bool interface;
   std::size_t n;
   double eta;
   std::uint64_t seed;
@@ -253,7 +362,8 @@ class HydroLoopsTwin : public ::testing::TestWithParam<Case> {
     const Case c = GetParam();
     boundary = c.periodic ? Boundary::periodic_box({0, 0, 0}, {1, 1, 1}) : Boundary::open();
     hydro.eta = c.eta;
-    p = make_set(c.periodic, c.n, c.eta, c.seed);
+    if (c.interface) hydro.density_estimate = sph::scene::DensityEstimate::interface;
+    p = make_set(c.periodic, c.n, c.eta, c.seed, c.interface);
   }
   Boundary boundary;
   sph::scene::HydroConfig hydro;  // Wendland C2, h_tolerance 1e-4
@@ -271,16 +381,24 @@ TEST_P(HydroLoopsTwin, DensityHOmegaDivCurlEqualAllPairsSums) {
   const auto dv = cp.real(Field::velocity_divergence);
   const auto cv = cp.real(Field::velocity_curl);
   const auto nn = cp.integer(Field::neighbour_count);
-  const DensityTwin t = density_twin(p, boundary);
+  const bool interface = GetParam().interface;
+  const DensityTwin t = density_twin(p, boundary, interface);
+  // Interface particles: the sweeps' bound (header), e = delta (r1 + r2)/(1 - r2).
+  ASSERT_LT(t.ratio2, 0.9) << "the sweeps barely contract";
+  const double e_int =
+      sph::physics::interface_sweep_tolerance * (t.ratio1 + t.ratio2) / (1 - t.ratio2);
   // Worst |library - twin| / S_i per quantity (printed: the margin below the tolerance).
-  double w_rho = 0, w_h = 0, w_om = 0, w_div = 0, w_curl = 0;
+  double w_rho = 0, w_h = 0, w_om = 0, w_div = 0, w_curl = 0, w_rho_int = 0, w_om_int = 0;
   std::size_t bad_n = 0;
   std::int64_t pairs = 0;
   double om_min = 1e300, om_max = 0, h_min = 1e300, h_max = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    w_rho = std::max(w_rho, std::abs(rho[i] - t.rho[i]) / t.rho[i]);
-    w_h = std::max(w_h, std::abs(h[i] - hydro.eta * std::cbrt(m[i] / rho[i])) / h[i]);
-    w_om = std::max(w_om, std::abs(om[i] - t.omega[i]) / t.omega_scale[i]);
+    const bool at_interface = t.rho[i] != t.rho_standard[i];
+    double& wr = at_interface ? w_rho_int : w_rho;
+    double& wo = at_interface ? w_om_int : w_om;
+    wr = std::max(wr, std::abs(rho[i] - t.rho[i]) / t.rho[i]);
+    wo = std::max(wo, std::abs(om[i] - t.omega[i]) / t.omega_scale[i]);
+    w_h = std::max(w_h, std::abs(h[i] - hydro.eta * std::cbrt(m[i] / t.rho_standard[i])) / h[i]);
     w_div = std::max(w_div, std::abs(dv[i] - t.div[i]) / t.div_scale[i]);
     w_curl = std::max(w_curl, std::abs(cv[i] - t.curl[i]) / t.curl_scale[i]);
     bad_n += nn[i] != t.count[i];
@@ -293,6 +411,19 @@ TEST_P(HydroLoopsTwin, DensityHOmegaDivCurlEqualAllPairsSums) {
   std::cout << "worst |diff|/S: rho " << w_rho << ", Omega " << w_om << ", div v " << w_div
             << ", curl v " << w_curl << "; h relation " << w_h << "; Omega " << om_min << ".."
             << om_max << ", " << t.bounded << " at the bound\n";
+  if (interface)
+    std::cout << t.interface_particles << " interface particles, F/(1-F) up to " << t.k
+              << ", change ratios " << t.ratio1 << ", " << t.ratio2 << ": rho " << w_rho_int
+              << ", Omega " << w_om_int << " against " << e_int + sum_tol << ", "
+              << (2 + t.k) * e_int + sum_tol << "\n";
+  EXPECT_LE(w_rho_int, e_int + sum_tol) << "interface density";
+  EXPECT_LE(w_om_int, (2 + t.k) * e_int + sum_tol) << "interface Omega";
+  if (interface) {
+    EXPECT_GT(t.interface_particles, p.size() / 10);
+    EXPECT_EQ(stats.interface_particles, t.interface_particles);
+    EXPECT_EQ(stats.interface_floored, t.floored);
+    EXPECT_LE(t.floored, t.interface_particles / 20);  // the floor is the exception
+  }
   EXPECT_LE(w_rho, sum_tol) << "density";
   EXPECT_LE(w_h, hydro.h_tolerance) << "h = eta (m/rho)^(1/3)";
   EXPECT_LE(w_om, sum_tol) << "Omega";
@@ -315,48 +446,69 @@ TEST_P(HydroLoopsTwin, AccelerationEnergyRateSignalVelocityEqualAllPairsSums) {
   sph::test::set_ideal_gas(p);
   sph::scene::ArtificialViscosityConfig av;     // alpha 1, beta 2, Balsara on
   sph::scene::ArtificialConductivityConfig ac;  // alpha_u 1
-  sph::physics::ForceConfig fc;
-  fc.hydro = &hydro;
-  fc.viscosity = &av;
-  fc.conductivity = &ac;
-  const auto stats = sph::physics::compute_hydro_forces(p, ns, fc);
-  const ForceTwin t = force_twin(p, boundary, av, ac);
-  const Particles& cp = p;
-  const auto a = cp.vec(Field::acceleration);
-  const auto du = cp.real(Field::internal_energy_rate);
-  const auto vs = cp.real(Field::signal_velocity);
-  double w_a = 0, w_du = 0, w_vs = 0;  // worst |library - twin| / S_i
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec diff{a.x[i] - t.a[i][0], a.y[i] - t.a[i][1], a.z[i] - t.a[i][2]};
-    w_a = std::max(w_a, norm(diff) / t.a_scale[i]);
-    w_du = std::max(w_du, std::abs(du[i] - t.du[i]) / t.du_scale[i]);
-    w_vs = std::max(w_vs, std::abs(vs[i] - t.vsig[i]) / t.vsig[i]);
-  }
-  std::cout << "worst |diff|/S: a " << w_a << ", du/dt " << w_du << ", v_sig " << w_vs << "\n";
-  EXPECT_LE(w_a, sum_tol) << "acceleration";
-  EXPECT_LE(w_du, sum_tol) << "du/dt";
-  EXPECT_LE(w_vs, sum_tol) << "signal velocity";
-  EXPECT_EQ(stats.pairs, t.pairs);
-  // Newton's third law in the open set: sum_i m_i a_i = 0 (the pair force is antisymmetric),
-  // to round-off of the sum of |m_i a_i| terms.
-  if (!boundary.any_periodic()) {
-    const auto m = cp.real(Field::mass);
-    Vec mom{0, 0, 0};
-    double scale = 0;
+  sph::scene::ArtificialViscosityConfig av_plain;
+  av_plain.balsara = false;
+  av_plain.alpha = 0.8;
+  av_plain.beta = 1.6;
+  // The loop's variants: viscosity with Balsara and conductivity; viscosity alone without
+  // Balsara; pressure alone.
+  struct Config {
+    const sph::scene::ArtificialViscosityConfig* av;
+    const sph::scene::ArtificialConductivityConfig* ac;
+    const char* name;
+  };
+  for (const Config& c : {Config{&av, &ac, "viscosity (Balsara) + conductivity"},
+                          Config{&av_plain, nullptr, "viscosity without Balsara"},
+                          Config{nullptr, nullptr, "pressure only"}}) {
+    SCOPED_TRACE(c.name);
+    sph::physics::ForceConfig fc;
+    fc.hydro = &hydro;
+    fc.viscosity = c.av;
+    fc.conductivity = c.ac;
+    const auto stats = sph::physics::compute_hydro_forces(p, ns, fc);
+    const ForceTwin t = force_twin(p, boundary, fc);
+    const Particles& cp = p;
+    const auto a = cp.vec(Field::acceleration);
+    const auto du = cp.real(Field::internal_energy_rate);
+    const auto vs = cp.real(Field::signal_velocity);
+    double w_a = 0, w_du = 0, w_vs = 0;  // worst |library - twin| / S_i
     for (std::size_t i = 0; i < p.size(); ++i) {
-      mom[0] += m[i] * a.x[i];
-      mom[1] += m[i] * a.y[i];
-      mom[2] += m[i] * a.z[i];
-      scale += m[i] * t.a_scale[i];
+      const Vec diff{a.x[i] - t.a[i][0], a.y[i] - t.a[i][1], a.z[i] - t.a[i][2]};
+      w_a = std::max(w_a, norm(diff) / t.a_scale[i]);
+      w_du = std::max(w_du, std::abs(du[i] - t.du[i]) / t.du_scale[i]);
+      w_vs = std::max(w_vs, std::abs(vs[i] - t.vsig[i]) / t.vsig[i]);
     }
-    EXPECT_LT(norm(mom), sum_tol * scale);
+    std::cout << c.name << ": worst |diff|/S: a " << w_a << ", du/dt " << w_du << ", v_sig " << w_vs
+              << "\n";
+    EXPECT_LE(w_a, sum_tol) << "acceleration";
+    EXPECT_LE(w_du, sum_tol) << "du/dt";
+    EXPECT_LE(w_vs, sum_tol) << "signal velocity";
+    EXPECT_EQ(stats.pairs, t.pairs);
+    // Newton's third law in the open set: sum_i m_i a_i = 0 (the pair force is antisymmetric,
+    // across materials too), to round-off of the sum of |m_i a_i| terms.
+    if (!boundary.any_periodic()) {
+      const auto m = cp.real(Field::mass);
+      Vec mom{0, 0, 0};
+      double scale = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        mom[0] += m[i] * a.x[i];
+        mom[1] += m[i] * a.y[i];
+        mom[2] += m[i] * a.z[i];
+        scale += m[i] * t.a_scale[i];
+      }
+      EXPECT_LT(norm(mom), sum_tol * scale);
+    }
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(OpenAndPeriodic, HydroLoopsTwin,
-                         ::testing::Values(Case{false, 400, 1.487, 21}, Case{true, 500, 1.2, 22}),
+                         ::testing::Values(Case{false, false, 400, 1.487, 21},
+                                           Case{true, false, 500, 1.2, 22},
+                                           Case{false, true, 400, 1.487, 23},
+                                           Case{true, true, 800, 1.2, 24}),
                          [](const auto& tp) {
-                           return std::string(tp.param.periodic ? "periodic" : "open");
+                           return std::string(tp.param.periodic ? "periodic" : "open") +
+                                  (tp.param.interface ? "_interface" : "");
                          });
 
 }  // namespace
