@@ -5,10 +5,12 @@
 // bounds). Distributions: uniform, Plummer (strongly clustered: density contrast ~1e4 between
 // centre and the outer particles) and two separated bodies; variable h; gather and symmetric
 // modes; open and periodic boundaries; sorted, drifted (refit) and unsorted orders.
-// The check's own distance test takes its minimum image from the test (support/independent_sph.hpp,
-// the shortest of d - L, d, d + L), not from Boundary::min_image, which the walk and the
-// brute-force twin use: a minimum-image bug in the library makes the sets differ. The two
-// constructions give bit-identical separations (one subtraction of L, or none), so the exact
+// The reference sets are the test's own all-pairs sets with its own minimum image
+// (support/independent_sph.hpp: the shortest of d - L, d, d + L), not the library's
+// brute_force_neighbours alone, which shares Boundary::min_image with the walk: a minimum-image
+// bug there went into both sides, and the candidate lists lost the same wrapped pairs that the
+// library's twin did. Walk and library twin are both compared with the test's sets. The two
+// constructions give bit-identical separations (one subtraction of L, or none), so the
 // comparison stays exact.
 #include <gtest/gtest.h>
 
@@ -107,6 +109,31 @@ Particles make(Dist dist, std::size_t n, double ngb, std::uint64_t seed, double 
   return p;
 }
 
+// The test's own pair test: |r_ij| < H_i (gather) or max(H_i, H_j) (symmetric), with its own
+// minimum image, in the same floating-point form as the library's (so results are exact).
+bool own_within(const Boundary& b, sph::ConstVec3Span x, std::span<const double> h, double factor,
+                NeighbourMode mode, std::size_t i, std::size_t j) {
+  const double dx = own_image(b, x.x[i] - x.x[j], 0);
+  const double dy = own_image(b, x.y[i] - x.y[j], 1);
+  const double dz = own_image(b, x.z[i] - x.z[j], 2);
+  const double hi = factor * h[i];
+  const double r = mode == NeighbourMode::gather ? hi : std::max(hi, factor * h[j]);
+  return dx * dx + dy * dy + dz * dz < r * r;
+}
+
+// The test's own O(N^2) sets (all pairs, own minimum image): the reference for both the walk and
+// the library's brute_force_neighbours, which shares Boundary::min_image with the walk.
+std::vector<std::vector<std::uint32_t>> own_brute_force(sph::ConstVec3Span x,
+                                                        std::span<const double> h, double factor,
+                                                        NeighbourMode mode, const Boundary& b) {
+  const std::size_t n = x.x.size();
+  std::vector<std::vector<std::uint32_t>> out(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j)
+      if (own_within(b, x, h, factor, mode, i, j)) out[i].push_back(static_cast<std::uint32_t>(j));
+  return out;
+}
+
 // The exact neighbour sets from the group walk: the test a physics loop would do.
 std::vector<std::vector<std::uint32_t>> from_walk(const NeighbourSearch& ns, sph::ConstVec3Span x,
                                                   std::span<const double> h, double factor,
@@ -122,16 +149,9 @@ std::vector<std::vector<std::uint32_t>> from_walk(const NeighbourSearch& ns, sph
 #pragma omp atomic
           ++bad;
         }
-        for (std::uint32_t i = first; i < last; ++i) {
-          const double hi = factor * h[i];
-          for (const std::uint32_t j : cand) {
-            const double dx = own_image(b, x.x[i] - x.x[j], 0);
-            const double dy = own_image(b, x.y[i] - x.y[j], 1);
-            const double dz = own_image(b, x.z[i] - x.z[j], 2);
-            const double r = mode == NeighbourMode::gather ? hi : std::max(hi, factor * h[j]);
-            if (dx * dx + dy * dy + dz * dz < r * r) out[i].push_back(j);
-          }
-        }
+        for (std::uint32_t i = first; i < last; ++i)
+          for (const std::uint32_t j : cand)
+            if (own_within(b, x, h, factor, mode, i, j)) out[i].push_back(j);
       });
   violations = bad;
   return out;
@@ -154,12 +174,15 @@ void check_equal(const Particles& p, const Boundary& boundary, NeighbourMode mod
   auto tree_sets = from_walk(ns, x, h, factor, mode, violations);
   EXPECT_EQ(violations, 0u) << "candidate lists not unique/ascending";
   auto brute = brute_force_neighbours(x, h, factor, mode, boundary);
-  std::size_t mismatches = 0, pairs = 0;
-  for (std::size_t i = 0; i < brute.size(); ++i) {
-    pairs += brute[i].size();
-    if (tree_sets[i] != brute[i]) ++mismatches;
+  const auto own = own_brute_force(x, h, factor, mode, boundary);
+  std::size_t mismatches = 0, brute_mismatches = 0, pairs = 0;
+  for (std::size_t i = 0; i < own.size(); ++i) {
+    pairs += own[i].size();
+    if (tree_sets[i] != own[i]) ++mismatches;
+    if (brute[i] != own[i]) ++brute_mismatches;
   }
-  EXPECT_EQ(mismatches, 0u) << "of " << brute.size() << " particles";
+  EXPECT_EQ(mismatches, 0u) << "walk against the test's sets, of " << own.size() << " particles";
+  EXPECT_EQ(brute_mismatches, 0u) << "library brute force against the test's sets";
   EXPECT_GT(pairs, 10 * brute.size());  // the sets are not trivially small
   (void)refit_drift;
 }
