@@ -5,8 +5,9 @@
 // Tolerance: 1e-14 relative wherever test and library evaluate the same closed formula. Each
 // side takes at most ~10 rounded operations (relative error <= 10 * 2^-53 ~ 1.1e-15 each), and
 // the two may order them differently, so they agree to ~2e-15; 1e-14 leaves a factor 5 and is
-// far below any change of a constant or a term (the mutations below change results by >= 1e-3).
-// Exact (EXPECT_EQ) where the formula has only selects (the minimum image, zero branches).
+// far below any change of a constant or a term (a changed constant or a lost term moves these
+// values by >= 1e-3). Exact (EXPECT_EQ) where the formula has only selects (the minimum image, zero
+// branches).
 //
 // The pair means that the force loop passes in (h_ij, c_ij, rho_ij, the mean Balsara factor)
 // are checked by the brute-force twin of the loop (hydro_loops_brute_force.cpp): here
