@@ -5,6 +5,13 @@
 // bounds). Distributions: uniform, Plummer (strongly clustered: density contrast ~1e4 between
 // centre and the outer particles) and two separated bodies; variable h; gather and symmetric
 // modes; open and periodic boundaries; sorted, drifted (refit) and unsorted orders.
+// The reference sets are the test's own all-pairs sets with its own minimum image
+// (support/independent_sph.hpp: the shortest of d - L, d, d + L), not the library's
+// brute_force_neighbours alone, which shares Boundary::min_image with the walk: a minimum-image
+// bug there went into both sides, and the candidate lists lost the same wrapped pairs that the
+// library's twin did. Walk and library twin are both compared with the test's sets. The two
+// constructions give bit-identical separations (one subtraction of L, or none), so the
+// comparison stays exact.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,6 +26,7 @@
 #include "sph/core/particles.hpp"
 #include "sph/core/sfc.hpp"
 #include "sph/tree/neighbour_search.hpp"
+#include "support/independent_sph.hpp"
 
 namespace {
 
@@ -30,6 +38,11 @@ using sph::tree::NeighbourMode;
 using sph::tree::NeighbourSearch;
 
 constexpr double pi = 3.14159265358979323846;
+
+// The test's minimum image along axis c (not Boundary::min_image).
+double own_image(const Boundary& b, double d, int c) {
+  return sph::test::own_min_image(d, b.periodic[c], b.length[c]);
+}
 
 // Uniform point in the unit ball.
 std::array<double, 3> in_ball(std::mt19937_64& rng) {
@@ -96,6 +109,31 @@ Particles make(Dist dist, std::size_t n, double ngb, std::uint64_t seed, double 
   return p;
 }
 
+// The test's own pair test: |r_ij| < H_i (gather) or max(H_i, H_j) (symmetric), with its own
+// minimum image, in the same floating-point form as the library's (so results are exact).
+bool own_within(const Boundary& b, sph::ConstVec3Span x, std::span<const double> h, double factor,
+                NeighbourMode mode, std::size_t i, std::size_t j) {
+  const double dx = own_image(b, x.x[i] - x.x[j], 0);
+  const double dy = own_image(b, x.y[i] - x.y[j], 1);
+  const double dz = own_image(b, x.z[i] - x.z[j], 2);
+  const double hi = factor * h[i];
+  const double r = mode == NeighbourMode::gather ? hi : std::max(hi, factor * h[j]);
+  return dx * dx + dy * dy + dz * dz < r * r;
+}
+
+// The test's own O(N^2) sets (all pairs, own minimum image): the reference for both the walk and
+// the library's brute_force_neighbours, which shares Boundary::min_image with the walk.
+std::vector<std::vector<std::uint32_t>> own_brute_force(sph::ConstVec3Span x,
+                                                        std::span<const double> h, double factor,
+                                                        NeighbourMode mode, const Boundary& b) {
+  const std::size_t n = x.x.size();
+  std::vector<std::vector<std::uint32_t>> out(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j)
+      if (own_within(b, x, h, factor, mode, i, j)) out[i].push_back(static_cast<std::uint32_t>(j));
+  return out;
+}
+
 // The exact neighbour sets from the group walk: the test a physics loop would do.
 std::vector<std::vector<std::uint32_t>> from_walk(const NeighbourSearch& ns, sph::ConstVec3Span x,
                                                   std::span<const double> h, double factor,
@@ -103,25 +141,18 @@ std::vector<std::vector<std::uint32_t>> from_walk(const NeighbourSearch& ns, sph
   std::vector<std::vector<std::uint32_t>> out(x.x.size());
   const Boundary& b = ns.boundary();
   std::size_t bad = 0;
-  ns.for_each_group(mode, [&](std::uint32_t first, std::uint32_t last,
-                              std::span<const std::uint32_t> cand) {
-    // Candidates are unique and ascending.
-    if (!std::is_sorted(cand.begin(), cand.end()) ||
-        std::adjacent_find(cand.begin(), cand.end()) != cand.end()) {
+  ns.for_each_group(
+      mode, [&](std::uint32_t first, std::uint32_t last, std::span<const std::uint32_t> cand) {
+        // Candidates are unique and ascending.
+        if (!std::is_sorted(cand.begin(), cand.end()) ||
+            std::adjacent_find(cand.begin(), cand.end()) != cand.end()) {
 #pragma omp atomic
-      ++bad;
-    }
-    for (std::uint32_t i = first; i < last; ++i) {
-      const double hi = factor * h[i];
-      for (const std::uint32_t j : cand) {
-        const double dx = b.min_image(x.x[i] - x.x[j], 0);
-        const double dy = b.min_image(x.y[i] - x.y[j], 1);
-        const double dz = b.min_image(x.z[i] - x.z[j], 2);
-        const double r = mode == NeighbourMode::gather ? hi : std::max(hi, factor * h[j]);
-        if (dx * dx + dy * dy + dz * dz < r * r) out[i].push_back(j);
-      }
-    }
-  });
+          ++bad;
+        }
+        for (std::uint32_t i = first; i < last; ++i)
+          for (const std::uint32_t j : cand)
+            if (own_within(b, x, h, factor, mode, i, j)) out[i].push_back(j);
+      });
   violations = bad;
   return out;
 }
@@ -143,12 +174,15 @@ void check_equal(const Particles& p, const Boundary& boundary, NeighbourMode mod
   auto tree_sets = from_walk(ns, x, h, factor, mode, violations);
   EXPECT_EQ(violations, 0u) << "candidate lists not unique/ascending";
   auto brute = brute_force_neighbours(x, h, factor, mode, boundary);
-  std::size_t mismatches = 0, pairs = 0;
-  for (std::size_t i = 0; i < brute.size(); ++i) {
-    pairs += brute[i].size();
-    if (tree_sets[i] != brute[i]) ++mismatches;
+  const auto own = own_brute_force(x, h, factor, mode, boundary);
+  std::size_t mismatches = 0, brute_mismatches = 0, pairs = 0;
+  for (std::size_t i = 0; i < own.size(); ++i) {
+    pairs += own[i].size();
+    if (tree_sets[i] != own[i]) ++mismatches;
+    if (brute[i] != own[i]) ++brute_mismatches;
   }
-  EXPECT_EQ(mismatches, 0u) << "of " << brute.size() << " particles";
+  EXPECT_EQ(mismatches, 0u) << "walk against the test's sets, of " << own.size() << " particles";
+  EXPECT_EQ(brute_mismatches, 0u) << "library brute force against the test's sets";
   EXPECT_GT(pairs, 10 * brute.size());  // the sets are not trivially small
   (void)refit_drift;
 }
@@ -163,20 +197,19 @@ TEST_P(TreeVsBrute, NeighbourSetsEqualBruteForceExactly) {
   check_equal(p, b, c.mode);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllCases, TreeVsBrute,
-    ::testing::Values(Case{Dist::uniform, false, NeighbourMode::gather},
-                      Case{Dist::uniform, false, NeighbourMode::symmetric},
-                      Case{Dist::uniform, true, NeighbourMode::gather},
-                      Case{Dist::uniform, true, NeighbourMode::symmetric},
-                      Case{Dist::plummer, false, NeighbourMode::gather},
-                      Case{Dist::plummer, false, NeighbourMode::symmetric},
-                      Case{Dist::plummer, true, NeighbourMode::gather},
-                      Case{Dist::plummer, true, NeighbourMode::symmetric},
-                      Case{Dist::two_bodies, false, NeighbourMode::gather},
-                      Case{Dist::two_bodies, false, NeighbourMode::symmetric},
-                      Case{Dist::two_bodies, true, NeighbourMode::gather},
-                      Case{Dist::two_bodies, true, NeighbourMode::symmetric}));
+INSTANTIATE_TEST_SUITE_P(AllCases, TreeVsBrute,
+                         ::testing::Values(Case{Dist::uniform, false, NeighbourMode::gather},
+                                           Case{Dist::uniform, false, NeighbourMode::symmetric},
+                                           Case{Dist::uniform, true, NeighbourMode::gather},
+                                           Case{Dist::uniform, true, NeighbourMode::symmetric},
+                                           Case{Dist::plummer, false, NeighbourMode::gather},
+                                           Case{Dist::plummer, false, NeighbourMode::symmetric},
+                                           Case{Dist::plummer, true, NeighbourMode::gather},
+                                           Case{Dist::plummer, true, NeighbourMode::symmetric},
+                                           Case{Dist::two_bodies, false, NeighbourMode::gather},
+                                           Case{Dist::two_bodies, false, NeighbourMode::symmetric},
+                                           Case{Dist::two_bodies, true, NeighbourMode::gather},
+                                           Case{Dist::two_bodies, true, NeighbourMode::symmetric}));
 
 // Periodic with neighbours reaching across every face, edge and corner: large h in a small
 // uniform set, so most pairs go through images.
@@ -231,7 +264,8 @@ TEST(TreeNeighbours, UnsortedAndRefitAreStillExact) {
   for (auto& v : hs) v *= 0.8;
   ns.update_support(h, factor);
   const auto walk2 = from_walk(ns, x, h, factor, NeighbourMode::symmetric, violations);
-  EXPECT_EQ(walk2, brute_force_neighbours(x, h, factor, NeighbourMode::symmetric, Boundary::open()));
+  EXPECT_EQ(walk2,
+            brute_force_neighbours(x, h, factor, NeighbourMode::symmetric, Boundary::open()));
 }
 
 TEST(TreeNeighbours, NeighboursOfPointMatchesBruteForce) {
@@ -249,8 +283,8 @@ TEST(TreeNeighbours, NeighboursOfPointMatchesBruteForce) {
       const double radius = 0.02 + 0.2 * u(rng);
       std::vector<std::uint32_t> expect;
       for (std::uint32_t j = 0; j < p.size(); ++j) {
-        const double dx = b.min_image(q[0] - x.x[j], 0), dy = b.min_image(q[1] - x.y[j], 1),
-                     dz = b.min_image(q[2] - x.z[j], 2);
+        const double dx = own_image(b, q[0] - x.x[j], 0), dy = own_image(b, q[1] - x.y[j], 1),
+                     dz = own_image(b, q[2] - x.z[j], 2);
         if (dx * dx + dy * dy + dz * dz < radius * radius) expect.push_back(j);
       }
       EXPECT_EQ(ns.neighbours_of(q, radius), expect) << "periodic " << periodic;
@@ -286,11 +320,11 @@ TEST(TreeNeighbours, EmptyAndTinySets) {
     NeighbourSearch ns;
     ns.build(x, h, 2.0);
     std::size_t groups = 0, violations = 0;
-    ns.for_each_group(NeighbourMode::gather, [&](std::uint32_t, std::uint32_t,
-                                                 std::span<const std::uint32_t>) {
+    ns.for_each_group(NeighbourMode::gather,
+                      [&](std::uint32_t, std::uint32_t, std::span<const std::uint32_t>) {
 #pragma omp atomic
-      ++groups;
-    });
+                        ++groups;
+                      });
     EXPECT_EQ(groups, ns.group_count());
     EXPECT_EQ(from_walk(ns, x, h, 2.0, NeighbourMode::gather, violations),
               brute_force_neighbours(x, h, 2.0, NeighbourMode::gather, Boundary::open()));
