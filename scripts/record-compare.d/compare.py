@@ -50,7 +50,7 @@ def rel_diff(a, b):
     return d / scale if scale > 0 else math.inf
 
 
-def compare_h5(ref, new):
+def compare_h5(ref, new, skip_parameters=False):
     worst, where = 0.0, ""
     with h5py.File(ref, "r") as fa, h5py.File(new, "r") as fb:
         da, db = datasets(fa), datasets(fb)
@@ -62,8 +62,8 @@ def compare_h5(ref, new):
                 worst, where = d, k
         aa, ab = attributes(fa), attributes(fb)
         for k in sorted(set(aa) | set(ab)):
-            if "Parameters" in k and ("run:scene_file" in k):
-                continue  # the record's own path
+            if "Parameters" in k and ("run:scene_file" in k or skip_parameters):
+                continue  # the record's own path; the text record of the scene if asked
             if k not in aa or k not in ab:
                 return math.inf, f"attribute {k} only in one"
             d = rel_diff(aa[k], ab[k])
@@ -108,6 +108,8 @@ def main():
     ap.add_argument("reference")
     ap.add_argument("record")
     ap.add_argument("--rtol", type=float, default=0.0)
+    ap.add_argument("--skip-parameters", action="store_true",
+                    help="leave out /Parameters (the scene's text record) from the comparison")
     a = ap.parse_args()
     ref, new = pathlib.Path(a.reference), pathlib.Path(a.record)
     failed = 0
@@ -125,7 +127,10 @@ def main():
                 print(f"{case.name}/{rel}: missing")
                 failed += 1
                 continue
-            d, where = (compare_h5 if rel.suffix == ".h5" else compare_table)(case / rel, other)
+            if rel.suffix == ".h5":
+                d, where = compare_h5(case / rel, other, a.skip_parameters)
+            else:
+                d, where = compare_table(case / rel, other)
             worst_case = max(worst_case, d)
             if d > 0:
                 print(f"{case.name}/{rel}: max relative difference {d:.3e} ({where})")

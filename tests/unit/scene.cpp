@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <variant>
 
 #include "sph/core/error.hpp"
@@ -167,5 +168,27 @@ TEST(Scene, PeakPressureTrackingIsOffUnlessAskedAndNeedsHydro) {
             std::string::npos);
 }
 
+}  // namespace
+}  // namespace sph::scene
+
+// Material overrides and the parameter record keep every digit: the overrides went through
+// toml11's 6-digit text before (gamma = 1.6666666666666667 ran as 1.66667).
+namespace sph::scene {
+namespace {
+TEST(Scene, FloatsKeepEveryDigit) {
+  const Scene s = parse_scene(
+      "[run]\nt_end = 0.1\n[hydro]\neta = 1.2348\n[materials.0]\ngamma = 1.6666666666666667\n",
+      "s.toml", ".");
+  EXPECT_EQ(std::get<double>(s.materials.at(0).at("gamma")), 1.6666666666666667);
+  bool recorded = false;
+  for (const auto& [k, v] : s.parameters)
+    if (k == "materials.0:gamma") {
+      recorded = true;
+      EXPECT_EQ(std::strtod(v.c_str(), nullptr), 1.6666666666666667) << v;
+    }
+  EXPECT_TRUE(recorded);
+  for (const auto& [k, v] : s.parameters)
+    if (k == "hydro:eta") EXPECT_EQ(v, "1.2348");
+}
 }  // namespace
 }  // namespace sph::scene

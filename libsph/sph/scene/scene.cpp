@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -79,8 +81,23 @@ std::string join(const std::vector<std::string>& items) {
   return out;
 }
 
+// The shortest text that reads back as the same double, written as a TOML float. toml11's
+// stream output keeps 6 significant digits (5/3 became "1.66667"), so the /Parameters record
+// and, until material overrides were typed, the overrides themselves lost precision.
+std::string float_text(double x) {
+  char b[40];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(b, sizeof b, "%.*g", digits, x);
+    if (std::strtod(b, nullptr) == x) break;
+  }
+  std::string t = b;
+  if (std::isfinite(x) && t.find_first_of(".eE") == std::string::npos) t += ".0";
+  return t;
+}
+
 std::string to_text(const toml::value& v) {
   if (v.is_string()) return v.as_string().str;
+  if (v.is_floating()) return float_text(v.as_floating());
   std::ostringstream s;
   s << v;
   std::string t = s.str();
