@@ -88,6 +88,15 @@ def compare_table(ref, new):
     hb, rb = table_rows(new)
     if ha != hb or len(ra) != len(rb):
         return math.inf, f"header or row count differs ({len(ra)} vs {len(rb)} rows)"
+    # A column's differences are judged against its largest value (as a dataset's), so that
+    # a sum that should be zero (momentum, angular momentum) is not judged by its round-off.
+    scale = {}
+    for x in ra:
+        for h, p in zip(ha, x):
+            try:
+                scale[h] = max(scale.get(h, 0.0), abs(float(p)))
+            except ValueError:
+                pass
     worst, where = 0.0, ""
     for n, (x, y) in enumerate(zip(ra, rb)):
         for h, p, q in zip(ha, x, y):
@@ -95,7 +104,7 @@ def compare_table(ref, new):
                 continue
             try:
                 a, b = float(p), float(q)
-                d = abs(a - b) / max(abs(a), 1e-300)
+                d = abs(a - b) / max(scale.get(h, 0.0), 1e-300)
             except ValueError:
                 d = math.inf
             if d > worst:

@@ -7,20 +7,76 @@
 namespace sph::integrator {
 namespace {
 
-// to = from + rate dt/2 (clamped at 0 for non-negative quantities), every component.
+// q = q_from + r dt/2, every component (clamped at 0 for non-negative quantities).
 void half_kick(Particles& p, const Evolution& e, Field from, Field to, double half) {
   const std::size_t n = p.size();
   for (int c = 0; c < component_count(info(e.value).kind); ++c) {
     const auto q = std::as_const(p).component(from, c);
     const auto r = std::as_const(p).component(e.rate, c);
     auto out = p.component(to, c);
-    const bool clamp = e.non_negative;
+    if (e.non_negative) {
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      const double k = q[i] + half * r[i];
-      out[i] = clamp ? std::max(0.0, k) : k;
+      for (std::size_t i = 0; i < n; ++i) out[i] = std::max(0.0, q[i] + half * r[i]);
+    } else {
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) out[i] = q[i] + half * r[i];
     }
   }
+}
+
+// The first half kick and the prediction in one pass: q_half = q + r dt/2, q = q_half + r dt/2
+// (the same element-wise operations, in the same loop, as every earlier version of the step,
+// so that the compiler contracts them the same way and results stay bit for bit).
+void kick_and_predict(Particles& p, const Evolution& e, double half) {
+  const std::size_t n = p.size();
+  for (int c = 0; c < component_count(info(e.value).kind); ++c) {
+    auto q = p.component(e.value, c);
+    auto qh = p.component(e.half, c);
+    const auto r = std::as_const(p).component(e.rate, c);
+    if (e.non_negative) {
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        qh[i] = std::max(0.0, q[i] + half * r[i]);
+        q[i] = std::max(0.0, qh[i] + half * r[i]);
+      }
+    } else {
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        qh[i] = q[i] + half * r[i];
+        q[i] = qh[i] + half * r[i];
+      }
+    }
+  }
+}
+
+// The same for a quantity that is the rate of a drifted one (velocity, of position), with the
+// drift x += v_half dt (wrapped into a periodic box) between kick and prediction.
+void kick_drift_predict(Particles& p, const Evolution& e, Field drifted,
+                        const tree::Boundary& boundary, double dt) {
+  const std::size_t n = p.size();
+  const double half = 0.5 * dt;
+  for (int c = 0; c < component_count(info(e.value).kind); ++c) {
+    auto x = p.component(drifted, c);
+    auto v = p.component(e.value, c);
+    auto vh = p.component(e.half, c);
+    const auto a = std::as_const(p).component(e.rate, c);
+    const bool wrap = drifted == Field::position && boundary.periodic[c];
+    const double L = boundary.length[c];
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      vh[i] = v[i] + half * a[i];
+      x[i] += dt * vh[i];
+      if (wrap) x[i] -= L * std::floor(x[i] / L);
+      v[i] = vh[i] + half * a[i];
+    }
+  }
+}
+
+// The value drifted by the half-step copy of `e` (position for velocity), or count_.
+Field drifted_by(const Evolution& e) {
+  for (const Evolution& d : evolved_quantities())
+    if (d.half == Field::count_ && d.rate == e.value) return d.value;
+  return Field::count_;
 }
 
 }  // namespace
@@ -31,29 +87,14 @@ bool Leapfrog::kicked(const Evolution& e) const {
 }
 
 void Leapfrog::kick_drift(Particles& p, double dt) const {
-  const std::size_t n = p.size();
-  const double half = 0.5 * dt;
-  for (const Evolution& e : evolved_quantities())
-    if (kicked(e)) half_kick(p, e, e.value, e.half, half);
-  // Drift the values without a half-step copy by their rate's: x += v_half dt.
   for (const Evolution& e : evolved_quantities()) {
-    if (e.half != Field::count_) continue;
-    const Field rate_half = evolution_of(e.rate)->half;
-    for (int c = 0; c < component_count(info(e.value).kind); ++c) {
-      auto x = p.component(e.value, c);
-      const auto vh = std::as_const(p).component(rate_half, c);
-      const bool wrap = e.value == Field::position && boundary_.periodic[c];
-      const double L = boundary_.length[c];
-#pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        x[i] += dt * vh[i];
-        if (wrap) x[i] -= L * std::floor(x[i] / L);
-      }
-    }
+    if (!kicked(e)) continue;
+    const Field drifted = drifted_by(e);
+    if (drifted != Field::count_)
+      kick_drift_predict(p, e, drifted, boundary_, dt);
+    else
+      kick_and_predict(p, e, 0.5 * dt);
   }
-  // Predict the values at the step's end, for the derivatives there.
-  for (const Evolution& e : evolved_quantities())
-    if (kicked(e)) half_kick(p, e, e.half, e.value, half);
 }
 
 void Leapfrog::final_kick(Particles& p, double dt) const {
