@@ -23,6 +23,18 @@
 namespace sph::physics {
 namespace {
 
+// A group's candidates, gathered once into contiguous arrays (SWIFT/SPH-EXA style), one per
+// quantity the pair terms read of j; and |r_ij| of one i's interacting candidates.
+struct CandidateArrays {
+  std::vector<double> x, y, z, vx, vy, vz, h, m, p_term, c, rho, balsara, H_inv, dW_norm, P, u;
+  std::vector<double> r;
+  void resize(std::size_t n) {
+    for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &h, &m, &p_term, &c, &rho, &balsara, &H_inv,
+                    &dW_norm, &P, &u, &r})
+      a->resize(n);
+  }
+};
+
 template <class K>
 ForceStats run(Particles& p, tree::NeighbourSearch& search, const ForceConfig& cfg) {
   const std::size_t n = p.size();
@@ -83,18 +95,17 @@ ForceStats run(Particles& p, tree::NeighbourSearch& search, const ForceConfig& c
     // each i keeps those within max(H_i, H_j) (in candidate order) and runs the pair terms
     // over that short list in a loop the compiler vectorises.
     std::vector<std::uint32_t> cand, stack, keep;
-    std::vector<double> G[17];
+    CandidateArrays G;
     std::vector<double> tr2;
     std::vector<std::int64_t> gmat;
     std::vector<double> grinv;
     const auto ng = static_cast<std::int64_t>(search.group_count());
 #pragma omp for schedule(dynamic, 8)
     for (std::int64_t g = 0; g < ng; ++g) {
-      search.candidates(static_cast<std::size_t>(g), tree::NeighbourMode::symmetric, cand,
-                        stack);
+      search.candidates(static_cast<std::size_t>(g), tree::NeighbourMode::symmetric, cand, stack);
       const std::size_t nc = cand.size();
       if (tr2.size() < nc) {
-        for (auto& arr : G) arr.resize(nc + nc / 4);
+        G.resize(nc + nc / 4);
         tr2.resize(nc + nc / 4);
         if (interface) {
           gmat.resize(nc + nc / 4);
@@ -102,11 +113,11 @@ ForceStats run(Particles& p, tree::NeighbourSearch& search, const ForceConfig& c
         }
         keep.resize(nc + nc / 4 + tree::compact_slack);
       }
-      double *gx = G[0].data(), *gy = G[1].data(), *gz = G[2].data(), *gvx = G[3].data(),
-             *gvy = G[4].data(), *gvz = G[5].data(), *gh = G[6].data(), *gm = G[7].data(),
-             *gpt = G[8].data(), *gc = G[9].data(), *grho = G[10].data(),
-             *gbal = G[11].data(), *gHi = G[12].data(), *gdW = G[13].data(),
-             *gP = G[14].data(), *gu = G[15].data();
+      double *gx = G.x.data(), *gy = G.y.data(), *gz = G.z.data(), *gvx = G.vx.data(),
+             *gvy = G.vy.data(), *gvz = G.vz.data(), *gh = G.h.data(), *gm = G.m.data(),
+             *gpt = G.p_term.data(), *gc = G.c.data(), *grho = G.rho.data(),
+             *gbal = G.balsara.data(), *gHi = G.H_inv.data(), *gdW = G.dW_norm.data(),
+             *gP = G.P.data(), *gu = G.u.data();
       for (std::size_t k = 0; k < nc; ++k) {
         const std::uint32_t j = cand[k];
         gx[k] = x.x[j];
@@ -150,12 +161,11 @@ ForceStats run(Particles& p, tree::NeighbourSearch& search, const ForceConfig& c
           // Interacting pairs keep r^2, the others (and i itself, r = 0) get -1.
           tr2[k] = (r2 < Hmax2 && r2 != 0) ? r2 : -1.0;
         }
-        const std::size_t nk = tree::compact_between(tr2.data(), nc, 0.0,
-                                                     std::numeric_limits<double>::infinity(),
-                                                     keep.data());
+        const std::size_t nk = tree::compact_between(
+            tr2.data(), nc, 0.0, std::numeric_limits<double>::infinity(), keep.data());
         local_pairs += nk;
         // r apart: sqrt may set errno, a side effect that keeps gcc from vectorising a loop.
-        double* rr = G[16].data();
+        double* rr = G.r.data();
         for (std::size_t t = 0; t < nk; ++t) rr[t] = std::sqrt(tr2[keep[t]]);
         // Pass 2: the pair terms over the interacting candidates.
         const double hi = h[i], vxi = v.x[i], vyi = v.y[i], vzi = v.z[i];
@@ -210,9 +220,9 @@ ForceStats run(Particles& p, tree::NeighbourSearch& search, const ForceConfig& c
               const double dW_mean = 0.5 * (dWi + dWj);
               const double rho_ij = 0.5 * (rhoi + grho[k]);
               if (viscous) {
-                const double pi_ij = monaghan_viscosity(vr, r2, 0.5 * (hi + gh[k]),
-                                                        0.5 * (ci + gc[k]), rho_ij, alpha, beta,
-                                                        0.5 * (bali + gbal[k]));
+                const double pi_ij =
+                    monaghan_viscosity(vr, r2, 0.5 * (hi + gh[k]), 0.5 * (ci + gc[k]), rho_ij,
+                                       alpha, beta, 0.5 * (bali + gbal[k]));
                 f += pi_ij * dW_mean;
                 e += 0.5 * pi_ij * dW_mean * vr;
               }
