@@ -68,7 +68,8 @@ TEST(StabilityHitAndRun, GrazingDifferentiatedBodiesTreeCopes) {
   const double t_end = imp.orbit.contact_time + 4000.0;
   const std::size_t n = imp.snapshot.particles.size();
   double h0_max = 0;
-  for (double h : imp.snapshot.particles.real(Field::smoothing_length)) h0_max = std::max(h0_max, h);
+  for (double h : imp.snapshot.particles.real(Field::smoothing_length))
+    h0_max = std::max(h0_max, h);
 
   test::TempDir dir;
   std::ostringstream text;
@@ -99,8 +100,12 @@ TEST(StabilityHitAndRun, GrazingDifferentiatedBodiesTreeCopes) {
   //    step: issue 3's level for the global step, which the validation gravity runs hold with
   //    tree gravity at theta 0.5 (VALIDATION.md: tree forces within ~1e-2 per component, whose
   //    work errors largely cancel over a run). Measured 3.4e-4; with 1500 + 500 particles
-  //    the same case gives 4.3e-3 (dt_min 11 s, h relation 2e-8): the error grows with N
-  //    here, not understood yet (issue 27 report), so N stays at the case's 400.
+  //    the same case gives +4.3e-3, the same with direct gravity (4.28e-3) and at CFL 0.05
+  //    (3.9e-3): not the step nor the tree. It is created at t = 70-130 s, before contact,
+  //    as the unrelaxed bodies settle: 209 compressed basalt particles (rho 2780 > rho0,
+  //    P 0.84 GPa) reach u = 0 and the kicks clamp u there while their cold pressure still
+  //    does work (docs/ARCHITECTURE.md, known limits). N stays at the case's 400 until that
+  //    clamp is mended.
   test::StabilityBounds b;
   b.rho = {1.0, 23.5e3};
   b.u = {0.0, 1e7};
