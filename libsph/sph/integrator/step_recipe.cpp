@@ -17,7 +17,7 @@ namespace sph::integrator {
 namespace {
 
 // The fields each effect reads or writes, allocated once at set-up (an effect left out
-// allocates nothing). The leapfrog's half-step copies are declared by the field table.
+// allocates nothing), with the half-step copies of the values it evolves (core/fields.cpp).
 constexpr std::array base_fields{Field::position, Field::velocity, Field::mass, Field::acceleration,
                                  Field::velocity_half};
 constexpr std::array hydro_fields{Field::smoothing_length,
