@@ -88,3 +88,33 @@ TEST(Leapfrog, PeriodicAxesWrapThePositions) {
 
 }  // namespace
 }  // namespace sph::integrator
+
+namespace sph::integrator {
+namespace {
+
+// The clamp's energy against the hand value: u = 10, du/dt = -100, dt = 0.5, m = 3: the first
+// half kick would give 10 - 25 = -15 (held at 0: +15 m), the second 0 - 25 (held: +25 m).
+TEST(Leapfrog, TheFloorsEnergyIsRecorded) {
+  Particles p = one_particle();
+  p.require(Field::mass);
+  p.real(Field::mass)[0] = 3.0;
+  p.real(Field::internal_energy_rate)[0] = -100.0;
+  const Leapfrog lf({Field::position, Field::velocity, Field::internal_energy},
+                    tree::Boundary::open());
+  lf.kick_drift(p, 0.5);
+  lf.final_kick(p, 0.5);
+  EXPECT_EQ(lf.clamped().kicks, 2);
+  EXPECT_DOUBLE_EQ(lf.clamped().energy, 3.0 * (15.0 + 25.0));
+  // Without a clamp nothing is recorded.
+  Particles q = one_particle();
+  q.require(Field::mass);
+  const Leapfrog free({Field::position, Field::velocity, Field::internal_energy},
+                      tree::Boundary::open());
+  free.kick_drift(q, 0.5);
+  free.final_kick(q, 0.5);
+  EXPECT_EQ(free.clamped().kicks, 0);
+  EXPECT_EQ(free.clamped().energy, 0.0);
+}
+
+}  // namespace
+}  // namespace sph::integrator

@@ -81,6 +81,22 @@ Field drifted_by(const Evolution& e) {
 
 }  // namespace
 
+// Serial, in particle order (the figure does not depend on the thread count), and only over
+// the scalar non-negative quantities (u): energy is m u.
+void Leapfrog::record_clamp(const Particles& p, const Evolution& e, Field from, double half) const {
+  if (!e.non_negative || info(e.value).kind != FieldKind::real || !p.has(Field::mass)) return;
+  const auto q = p.component(from, 0);
+  const auto r = p.component(e.rate, 0);
+  const auto m = p.real(Field::mass);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double k = q[i] + half * r[i];
+    if (k < 0) {
+      ++clamped_.kicks;
+      clamped_.energy -= m[i] * k;
+    }
+  }
+}
+
 bool Leapfrog::kicked(const Evolution& e) const {
   return e.half != Field::count_ &&
          std::find(evolved_.begin(), evolved_.end(), e.value) != evolved_.end();
@@ -89,6 +105,7 @@ bool Leapfrog::kicked(const Evolution& e) const {
 void Leapfrog::kick_drift(Particles& p, double dt) const {
   for (const Evolution& e : evolved_quantities()) {
     if (!kicked(e)) continue;
+    record_clamp(p, e, e.value, 0.5 * dt);  // the first half kick (the prediction is not kept)
     const Field drifted = drifted_by(e);
     if (drifted != Field::count_)
       kick_drift_predict(p, e, drifted, boundary_, dt);
@@ -98,8 +115,11 @@ void Leapfrog::kick_drift(Particles& p, double dt) const {
 }
 
 void Leapfrog::final_kick(Particles& p, double dt) const {
-  for (const Evolution& e : evolved_quantities())
-    if (kicked(e)) half_kick(p, e, e.half, e.value, 0.5 * dt);
+  for (const Evolution& e : evolved_quantities()) {
+    if (!kicked(e)) continue;
+    record_clamp(p, e, e.half, 0.5 * dt);
+    half_kick(p, e, e.half, e.value, 0.5 * dt);
+  }
 }
 
 }  // namespace sph::integrator

@@ -26,10 +26,21 @@ class Leapfrog {
   /// Second half kick with the new rates.
   void final_kick(Particles& p, double dt) const;
 
+  /// What the clamp at 0 of non-negative quantities (u) added over the run: the half kicks
+  /// (first and second) whose value it raised, and m (0 - (q + r dt/2)) summed over them, J.
+  /// A floor that creates energy is numerical trouble: the run summary reports it.
+  struct ClampRecord {
+    long kicks = 0;
+    double energy = 0;
+  };
+  const ClampRecord& clamped() const { return clamped_; }
+
  private:
   bool kicked(const Evolution& e) const;
+  void record_clamp(const Particles& p, const Evolution& e, Field from, double half) const;
   std::vector<Field> evolved_;
   tree::Boundary boundary_;
+  mutable ClampRecord clamped_;
 };
 
 }  // namespace sph::integrator

@@ -33,6 +33,12 @@ void print_run_summary(const std::string& program, const RunSummary& s, const Ph
   std::fprintf(stderr,
                "%s: conservation: energy %.3e, momentum %.3e, angular momentum %.3e (relative)\n",
                program.c_str(), s.energy_drift, s.momentum_drift, s.angular_momentum_drift);
+  if (s.clamped_kicks > 0)
+    std::fprintf(stderr,
+                 "%s: warning: the u >= 0 floor held %ld half kicks of u at 0, adding %.3e of the "
+                 "energy scale (energy the floor creates, e.g. compressed Tillotson material "
+                 "whose cold pressure still works at u = 0)\n",
+                 program.c_str(), s.clamped_kicks, s.clamp_energy);
   std::string phases;
   double total = 0;
   for (double x : timer.total()) total += x;

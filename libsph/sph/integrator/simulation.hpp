@@ -39,6 +39,10 @@ struct RunSummary {
   double energy_drift = 0;        ///< |E_tot - E_tot(0)| / (|E_kin| + |E_int| + |E_pot|)(0)
   double momentum_drift = 0;      ///< |p - p(0)| / sum m|v| (max over the run)
   double angular_momentum_drift = 0;
+  /// The u >= 0 clamp of the kicks (Leapfrog::ClampRecord): half kicks it raised, and the
+  /// energy it added relative to the energy scale of energy_drift.
+  long clamped_kicks = 0;
+  double clamp_energy = 0;
   int snapshots_written = 0;
   /// This process's steps by what set them (index: integrator::StepLimit).
   std::array<long, step_limit_count> steps_limited_by{};
