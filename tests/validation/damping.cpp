@@ -52,7 +52,7 @@ TEST(Damping, UniformMotionDecaysExponentially) {
   const auto summary = integrator::run_scene(scene, ic, opt);
   // dt = tau / 100 throughout (nothing else limits the step; the last may be cut to land on
   // t_end, rounding can add one sliver).
-  EXPECT_NEAR(summary.steps, 300, 1);
+  EXPECT_NEAR(static_cast<double>(summary.steps), 300.0, 1.0);
 
   const io::Snapshot end = icgen::last_snapshot(scene.run.output_dir);
   ASSERT_NEAR(end.header.time, t_end, 1e-12);
