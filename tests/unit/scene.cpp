@@ -188,7 +188,30 @@ TEST(Scene, FloatsKeepEveryDigit) {
     }
   EXPECT_TRUE(recorded);
   for (const auto& [k, v] : s.parameters)
-    if (k == "hydro:eta") EXPECT_EQ(v, "1.2348");
+    if (k == "hydro:eta") {
+      EXPECT_EQ(v, "1.2348");
+    }
+}
+}  // namespace
+}  // namespace sph::scene
+
+namespace sph::scene {
+namespace {
+// The allowed values each integer key declares are what its error names.
+TEST(Scene, IntegerKeysNameTheirAllowedValues) {
+  auto error = [](const std::string& text) -> std::string {
+    try {
+      parse_scene(text, "s.toml", ".");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  EXPECT_NE(error("[run]\nt_end = 1\ndimension = 4\n").find("dimension must be 1, 2 or 3 (got 4)"),
+            std::string::npos);
+  EXPECT_NE(
+      error("[run]\nt_end = 1\nmax_steps = -2\n").find("max_steps must be at least 0 (got -2)"),
+      std::string::npos);
 }
 }  // namespace
 }  // namespace sph::scene

@@ -7,9 +7,6 @@
 
 namespace sph {
 namespace {
-int components(FieldKind k) {
-  return component_count(k);
-}
 
 template <class T>
 void apply_permutation(std::vector<T>& v, std::span<const std::size_t> order, std::vector<T>& tmp) {
@@ -32,7 +29,7 @@ void Particles::resize(std::size_t n) {
     Storage& s = storage_[index(f)];
     const FieldKind k = info(f).kind;
     if (k == FieldKind::integer) s.integer.resize(n, 0);
-    for (int c = 0; c < components(k); ++c) s.real[c].resize(n, 0.0);
+    for (int c = 0; c < component_count(k); ++c) s.real[c].resize(n, 0.0);
   }
   size_ = n;
 }
@@ -43,7 +40,7 @@ void Particles::require(Field f) {
   Storage& s = storage_[index(f)];
   const FieldKind k = info(f).kind;
   if (k == FieldKind::integer) s.integer.assign(size_, 0);
-  for (int c = 0; c < components(k); ++c) s.real[c].assign(size_, 0.0);
+  for (int c = 0; c < component_count(k); ++c) s.real[c].assign(size_, 0.0);
 }
 
 void Particles::release(Field f) {
@@ -106,7 +103,7 @@ void Particles::permute(std::span<const std::size_t> order) {
     Storage& s = storage_[index(f)];
     const FieldKind k = info(f).kind;
     if (k == FieldKind::integer) apply_permutation(s.integer, order, tmp_int);
-    for (int c = 0; c < components(k); ++c) apply_permutation(s.real[c], order, tmp_real);
+    for (int c = 0; c < component_count(k); ++c) apply_permutation(s.real[c], order, tmp_real);
   }
 }
 
@@ -120,7 +117,7 @@ void Particles::append(const Particles& other) {
     const FieldKind k = info(f).kind;
     if (k == FieldKind::integer)
       std::copy(o.integer.begin(), o.integer.end(), s.integer.begin() + n0);
-    for (int c = 0; c < components(k); ++c)
+    for (int c = 0; c < component_count(k); ++c)
       std::copy(o.real[c].begin(), o.real[c].end(), s.real[c].begin() + n0);
   }
 }
@@ -138,7 +135,7 @@ void Particles::select(std::span<const std::uint8_t> keep) {
       for (std::size_t i = 0; i < order.size(); ++i) s.integer[i] = s.integer[order[i]];
       s.integer.resize(order.size());
     }
-    for (int c = 0; c < components(k); ++c) {
+    for (int c = 0; c < component_count(k); ++c) {
       for (std::size_t i = 0; i < order.size(); ++i) s.real[c][i] = s.real[c][order[i]];
       s.real[c].resize(order.size());
     }
@@ -150,7 +147,7 @@ std::size_t Particles::bytes_per_particle() const {
   std::size_t bytes = 0;
   for (Field f : fields()) {
     const FieldKind k = info(f).kind;
-    bytes += k == FieldKind::integer ? sizeof(std::int64_t) : components(k) * sizeof(double);
+    bytes += k == FieldKind::integer ? sizeof(std::int64_t) : component_count(k) * sizeof(double);
   }
   return bytes;
 }

@@ -113,7 +113,7 @@ struct GravityResult {
   std::uint64_t near_interactions = 0;       ///< of which from leaves within the supports
   std::uint64_t softened_interactions = 0;   ///< of which within max(R_i, R_j) (all for direct)
   std::uint64_t multipole_interactions = 0;  ///< sink-node pairs
-  double seconds_tree = 0;                   ///< build and moments
+  double seconds_tree = 0;                   ///< tree (or its radii, if shared), moments, groups
   double seconds_grad_h = 0;                 ///< the zeta pass of the grad-h terms
   double seconds_walk = 0;                   ///< walk and sums (or direct sums)
 };

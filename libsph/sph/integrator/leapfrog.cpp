@@ -81,14 +81,20 @@ Field drifted_by(const Evolution& e) {
 
 }  // namespace
 
-// Serial, in particle order (the figure does not depend on the thread count), and only over
-// the scalar non-negative quantities (u): energy is m u.
+// Only over the scalar non-negative quantities (u; energy is m u). The count is an exact
+// parallel reduction; the energy, when anything was clamped, a serial sum in particle order,
+// so that neither depends on the thread count.
 void Leapfrog::record_clamp(const Particles& p, const Evolution& e, Field from, double half) const {
   if (!e.non_negative || info(e.value).kind != FieldKind::real || !p.has(Field::mass)) return;
   const auto q = p.component(from, 0);
   const auto r = p.component(e.rate, 0);
   const auto m = p.real(Field::mass);
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  const std::size_t n = p.size();
+  long below = 0;
+#pragma omp parallel for schedule(static) reduction(+ : below)
+  for (std::size_t i = 0; i < n; ++i) below += q[i] + half * r[i] < 0 ? 1 : 0;
+  if (below == 0) return;
+  for (std::size_t i = 0; i < n; ++i) {
     const double k = q[i] + half * r[i];
     if (k < 0) {
       ++clamped_.kicks;

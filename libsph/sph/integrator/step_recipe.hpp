@@ -40,7 +40,7 @@ class StepRecipe {
   void derivatives(Particles& p, long step, double time, PhaseTimer& timer);
 
   /// The global step and what set it (the smallest criterion; ties go to the first in
-  /// StepLimit); `to_end` is the fallback when no criterion applies.
+  /// StepLimit); `fallback` is the step when no criterion applies.
   std::pair<double, StepLimit> time_step(const Particles& p, double fallback) const;
   /// The particle that sets the particle criteria.
   std::size_t limiting_particle(const Particles& p) const;

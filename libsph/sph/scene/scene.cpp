@@ -37,7 +37,7 @@ struct KeyNames {
     add(k);
   }
   template <class T>
-  void integer(const std::string& k, T&, long, long) {
+  void integer(const std::string& k, T&, long, long, const char*) {
     add(k);
   }
   void boolean(const std::string& k, bool&) { add(k); }
@@ -181,14 +181,10 @@ class KeyReader {
     x = r_.number(k, x, true);
   }
   template <class T>
-  void integer(const std::string& k, T& x, long lo, long hi) {
+  void integer(const std::string& k, T& x, long lo, long hi, const char* allowed) {
     const long v = r_.integer(k, static_cast<long>(x));
-    if (v < lo || v > hi) {
-      if (hi - lo == 2)
-        r_.fail(k, "must be " + std::to_string(lo) + ", " + std::to_string(lo + 1) + " or " +
-                       std::to_string(hi) + " (got " + std::to_string(v) + ")");
-      r_.fail(k, "must be at least " + std::to_string(lo) + " (got " + std::to_string(v) + ")");
-    }
+    if (v < lo || v > hi)
+      r_.fail(k, std::string("must be ") + allowed + " (got " + std::to_string(v) + ")");
     x = static_cast<T>(v);
   }
   void boolean(const std::string& k, bool& x) { x = r_.boolean(k, x); }

@@ -43,10 +43,10 @@ void declare_keys(Keys& k, RunConfig& c) {
   k.path("output_dir", c.output_dir);
   k.number("snapshot_every", c.snapshot_every);
   k.number("checkpoint_every", c.checkpoint_every);
-  k.integer("dimension", c.dimension, 1, 3);
+  k.integer("dimension", c.dimension, 1, 3, "1, 2 or 3");
   k.positive("dt_max", c.dt_max);
   k.number("dt_min", c.dt_min);
-  k.integer("max_steps", c.max_steps, 0, std::numeric_limits<long>::max());
+  k.integer("max_steps", c.max_steps, 0, std::numeric_limits<long>::max(), "at least 0");
   k.boolean("track_peak_pressure", c.track_peak_pressure);
 }
 

@@ -34,10 +34,11 @@ void NeighbourSearch::build(ConstVec3Span position, std::span<const double> h,
                                              " values for " + std::to_string(position.x.size()) +
                                              " particles");
   if (shared_) {
-    if (shared_->particle_count() != position.x.size())
-      throw std::logic_error("neighbour search: the shared tree holds " +
-                             std::to_string(shared_->particle_count()) + " particles, not " +
-                             std::to_string(position.x.size()));
+    if (shared_->particle_count() != position.x.size() || shared_->leaf_size() != leaf_size_)
+      throw std::logic_error(
+          "neighbour search: the shared tree holds " + std::to_string(shared_->particle_count()) +
+          " particles in leaves of " + std::to_string(shared_->leaf_size()) + ", not " +
+          std::to_string(position.x.size()) + " in leaves of " + std::to_string(leaf_size_));
     shared_->update_radius(h, support_factor);
   } else {
     own_tree_.build(position, h, support_factor, leaf_size_);
