@@ -1,7 +1,7 @@
 // Stability case 6 (issue 8, item 4): a grazing hit-and-run of two small differentiated bodies
 // under self-gravity, debris flung far. Target: radius 1000 km, impactor 700 km, each 30%
 // iron core (material 100) under a basalt mantle (103) by mass, isothermal 300 K, solved by
-// solve_profile and placed by place_body (SEA shells, unrelaxed), ~300 + ~100 particles.
+// solve_profile and placed by place_body (SEA shells, unrelaxed), ~1500 + ~500 particles.
 // Orbit (assemble_impact): 1.5 v_esc at contact, impact parameter 0.8 (grazing), starting at
 // 1.5 contact distances; run to the contact time plus 4000 s (~4 dynamical times), when the
 // bodies have separated and debris is spread over several target radii.
@@ -57,8 +57,8 @@ io::Snapshot body(double radius_km, std::size_t particles, std::uint64_t seed, d
 
 TEST(StabilityHitAndRun, GrazingDifferentiatedBodiesTreeCopes) {
   double R_t = 0, R_i = 0;
-  const io::Snapshot target = body(1000, 300, 1, R_t);
-  const io::Snapshot impactor = body(700, 100, 2, R_i);
+  const io::Snapshot target = body(1000, 1500, 1, R_t);
+  const io::Snapshot impactor = body(700, 500, 2, R_i);
   icgen::ImpactSetup setup;
   setup.speed = 1.5;
   setup.speed_unit = icgen::SpeedUnit::vesc;
@@ -91,24 +91,25 @@ TEST(StabilityHitAndRun, GrazingDifferentiatedBodiesTreeCopes) {
   //  - density in [1 kg/m^3, 3 rho0(iron) = 23.5e3]: the cores' ~8e3 kg/m^3 compressed by
   //    the impact by tens of per cent at most at 1.5 v_esc (~2 km/s); debris far out keeps
   //    a kernel sum of a few particle masses over a large h, far above 1 kg/m^3;
-  //  - u in [0, 1e7 J/kg]: the start is ~1e5 J/kg (300 K); the impact's specific kinetic
-  //    energy is (2 km/s)^2 / 2 = 2e6 J/kg, 5x margin;
+  //  - u in [-1e5, 1e7 J/kg]: the start is ~1e5 J/kg (300 K); the impact's specific kinetic
+  //    energy is (2 km/s)^2 / 2 = 2e6 J/kg, 5x margin. Below: basalt may go below u = 0
+  //    (Tillotson, floor -E0 eta^2/2 = -2.4e8 J/kg), where compressed particles of the
+  //    unrelaxed bodies expand while their SPH du/dt and summed density disagree by a few per
+  //    cent of P/rho ~ 3e5 J/kg (measured -2.9e4); -1e5 is the start's thermal energy;
   //  - dt >= 1 s: the gravity step f sqrt(eps / |a|) ~ 0.025 sqrt(1e5 m / 1 m/s^2) ~ 8 s
   //    and the CFL step ~ 0.4 H / v_sig ~ 40 s; isolated debris must not drag it down by
   //    more than the factor 8 a contact shock's signal speed can (v_sig ~ 3 c at 1.5 v_esc);
   //  - energy (kinetic + internal + potential) within 1e-3 of the initial |E| scale at every
   //    step: issue 3's level for the global step, which the validation gravity runs hold with
   //    tree gravity at theta 0.5 (VALIDATION.md: tree forces within ~1e-2 per component, whose
-  //    work errors largely cancel over a run). Measured 3.4e-4; with 1500 + 500 particles
-  //    the same case gives +4.3e-3, the same with direct gravity (4.28e-3) and at CFL 0.05
-  //    (3.9e-3): not the step nor the tree. It is created at t = 70-130 s, before contact,
-  //    as the unrelaxed bodies settle: 209 compressed basalt particles (rho 2780 > rho0,
-  //    P 0.84 GPa) reach u = 0 and the kicks clamp u there while their cold pressure still
-  //    does work (docs/ARCHITECTURE.md, known limits). N stays at the case's 400 until that
-  //    clamp is mended.
+  //    work errors largely cancel over a run). Measured 2.35e-4 at these 1500 + 500
+  //    particles. With u held at 0 (the floor before Tillotson's went to -E0 eta^2/2) the
+  //    same case gave 4.3e-3, created at t = 70-130 s as 209 compressed basalt particles
+  //    (rho 2780 > rho0, P 0.84 GPa) reached u = 0 and were held there while their cold
+  //    pressure still did work: this bound catches that floor.
   test::StabilityBounds b;
   b.rho = {1.0, 23.5e3};
-  b.u = {0.0, 1e7};
+  b.u = {-1e5, 1e7};
   b.dt_floor = 1.0;
   b.energy_bound = 1e-3;
   b.snapshot_every = t_end / 4;

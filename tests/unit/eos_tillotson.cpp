@@ -53,8 +53,8 @@ template <class Pressure>
 double adiabatic_c2(Pressure P, double rho, double u) {
   auto step = [&](double h) {
     auto f = [&](double r, double uu) { return P(r, uu) / (r * r); };
-    const double k1 = f(rho, u), k2 = f(rho + h / 2, u + h / 2 * k1), k3 = f(rho + h / 2, u + h / 2 * k2),
-                 k4 = f(rho + h, u + h * k3);
+    const double k1 = f(rho, u), k2 = f(rho + h / 2, u + h / 2 * k1),
+                 k3 = f(rho + h / 2, u + h / 2 * k2), k4 = f(rho + h, u + h * k3);
     return u + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
   };
   const double h = 1e-4 * rho;
@@ -80,11 +80,11 @@ const sph::eos::Materials& mats() {
 TEST(EosTillotson, PressureMatchesPublishedFormula) {
   for (const auto& p : kPublished) {
     const std::vector<std::pair<double, double>> states = {
-        {1.3 * p.rho0, 0.5 * p.E_iv},                    // compressed
-        {2.0 * p.rho0, 3.0 * p.E_cv},                    // compressed, hot
-        {0.95 * p.rho0, 0.5 * (p.E_iv + p.E_cv)},        // hybrid
-        {0.5 * p.rho0, 2.0 * p.E_cv},                    // expanded
-        {0.05 * p.rho0, 10.0 * p.E_cv},                  // expanded, vapour
+        {1.3 * p.rho0, 0.5 * p.E_iv},              // compressed
+        {2.0 * p.rho0, 3.0 * p.E_cv},              // compressed, hot
+        {0.95 * p.rho0, 0.5 * (p.E_iv + p.E_cv)},  // hybrid
+        {0.5 * p.rho0, 2.0 * p.E_cv},              // expanded
+        {0.05 * p.rho0, 10.0 * p.E_cv},            // expanded, vapour
     };
     for (const auto& [rho, u] : states) {
       const double ref = melosh_pressure(p, rho, u);
@@ -208,7 +208,8 @@ TEST(EosTillotson, TemperatureRoundTrip) {
         const double rho = f * p.rho0;
         const double u = mats().internal_energy(p.id, rho, T);
         EXPECT_NEAR(mats().temperature(p.id, rho, u), T, 1e-9 * T) << p.id << " " << rho;
-        EXPECT_NEAR(mats().internal_energy(p.id, rho, mats().temperature(p.id, rho, u)), u, 1e-12 * u);
+        EXPECT_NEAR(mats().internal_energy(p.id, rho, mats().temperature(p.id, rho, u)), u,
+                    1e-12 * u);
       }
 }
 
@@ -221,10 +222,12 @@ TEST(EosTillotson, ColdCurveMatchesIndependentIntegration) {
     const int n = 20000;
     const double h = (rho1 - p.rho0) / n;
     double r = p.rho0, u = 0;
-    auto f = [&](double rr, double uu) { return std::fmax(melosh_pressure(p, rr, uu), 0.0) / (rr * rr); };
+    auto f = [&](double rr, double uu) {
+      return std::fmax(melosh_pressure(p, rr, uu), 0.0) / (rr * rr);
+    };
     for (int i = 0; i < n; ++i) {
-      const double k1 = f(r, u), k2 = f(r + h / 2, u + h / 2 * k1), k3 = f(r + h / 2, u + h / 2 * k2),
-                   k4 = f(r + h, u + h * k3);
+      const double k1 = f(r, u), k2 = f(r + h / 2, u + h / 2 * k1),
+                   k3 = f(r + h / 2, u + h / 2 * k2), k4 = f(r + h, u + h * k3);
       u += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
       r += h;
     }
@@ -240,7 +243,8 @@ TEST(EosTillotson, DensityFromPressureAndTemperature) {
       for (double T : {300.0, 2000.0}) {
         const double rho = f * p.rho0;
         const double P = mats().pressure(p.id, rho, mats().internal_energy(p.id, rho, T));
-        EXPECT_NEAR(mats().density(p.id, P, T), rho, 1e-9 * rho) << p.id << " f " << f << " T " << T;
+        EXPECT_NEAR(mats().density(p.id, P, T), rho, 1e-9 * rho)
+            << p.id << " f " << f << " T " << T;
       }
   // Surface of a granite body: 1 bar, 300 K is slightly expanded, below rho0.
   const double rs = mats().density(101, 1e5, 300);
@@ -257,7 +261,35 @@ TEST(EosTillotson, AdiabatHelper) {
   EXPECT_NEAR(mats().internal_energy_on_adiabat(101, 1.5 * rho0, u1, rho0), u0, 1e-8 * u0);
   const double h = 1e-4 * rho0;
   const double d = (mats().internal_energy_on_adiabat(101, rho0, u0, rho0 + h) -
-                    mats().internal_energy_on_adiabat(101, rho0, u0, rho0 - h)) / (2 * h);
+                    mats().internal_energy_on_adiabat(101, rho0, u0, rho0 - h)) /
+                   (2 * h);
   const double P = mats().pressure(101, rho0, u0);
   EXPECT_NEAR(d, P / (rho0 * rho0), 1e-5 * P / (rho0 * rho0));
+}
+
+// The floor of u (Materials::lowest_internal_energy): -E0 eta^2 / 2 for Tillotson, omega = 1/2
+// of the published formula (exact: one product), 0 for the ideal gas. Between that floor and
+// u = 0 the EOS stays usable: P finite and at or above P_min, c finite and at or above the
+// floor sqrt(A/rho0) (the kicks let u reach these states; a NaN or a negative c^2 there would
+// stop a run).
+TEST(EosTillotson, EnergyFloorIsHalfTheSingularityAndTheStatesAboveItAreUsable) {
+  for (const Published& p : kPublished) {
+    for (double eta : {0.5, 0.9, 1.0, 1.03, 1.5}) {
+      const double rho = eta * p.rho0;
+      const double floor = mats().lowest_internal_energy(p.id, rho);
+      EXPECT_DOUBLE_EQ(floor, -0.5 * p.E0 * eta * eta) << p.id << " eta " << eta;
+      for (double f : {1.0, 0.5, 1e-2, 1e-4}) {
+        const auto s = mats().state(p.id, rho, f * floor);
+        EXPECT_TRUE(std::isfinite(s.P) && s.P >= 0.0)
+            << p.id << " eta " << eta << " u " << f * floor;
+        EXPECT_TRUE(std::isfinite(s.c) && s.c >= std::sqrt(p.A / p.rho0) * (1 - 1e-12))
+            << p.id << " eta " << eta << " u " << f * floor;
+      }
+    }
+  }
+  EXPECT_EQ(mats().lowest_internal_energy(0, 1.0), 0.0);
+  EXPECT_FALSE(mats().lowest_internal_energy_is_zero());
+  sph::eos::Materials gas;
+  gas.add_builtin(0);
+  EXPECT_TRUE(gas.lowest_internal_energy_is_zero());
 }

@@ -118,3 +118,52 @@ TEST(Leapfrog, TheFloorsEnergyIsRecorded) {
 
 }  // namespace
 }  // namespace sph::integrator
+
+namespace sph::integrator {
+namespace {
+
+// With materials, u is held at its material's floor (eos::Materials::lowest_internal_energy)
+// at the particle's density, not at 0: basalt (103, E0 = 4.87e8 J/kg) at eta = 1.03 may go
+// below 0 unclamped (u = 10 - 3 dt/2 per half kick stays exact), and is held at
+// -E0 eta^2 / 2 when a rate would cross it, with the energy that adds recorded. An ideal gas
+// is still held at 0.
+TEST(Leapfrog, InternalEnergyIsHeldAtItsMaterialsFloor) {
+  const eos::Materials materials = eos::Materials::with_builtins();
+  const double rho = 1.03 * 2700, floor = -0.5 * 4.87e8 * 1.03 * 1.03;
+  const Leapfrog lf({Field::position, Field::velocity, Field::internal_energy},
+                    tree::Boundary::open(), &materials);
+  auto basalt = [&](double rate) {
+    Particles p = one_particle();
+    for (Field f : {Field::mass, Field::density, Field::material_id}) p.require(f);
+    p.real(Field::mass)[0] = 3.0;
+    p.real(Field::density)[0] = rho;
+    p.integer(Field::material_id)[0] = 103;
+    p.real(Field::internal_energy_rate)[0] = rate;
+    return p;
+  };
+  Particles p = basalt(-100.0);  // u = 10 -> -40, far above the floor
+  lf.kick_drift(p, 0.5);
+  lf.final_kick(p, 0.5);
+  EXPECT_EQ(p.real(Field::internal_energy)[0], 10.0 - 100.0 * 0.5);
+  EXPECT_EQ(lf.clamped().kicks, 0);
+
+  Particles q = basalt(-2e9);  // the first half kick reaches 10 - 5e8, below the floor
+  const Leapfrog lf2({Field::position, Field::velocity, Field::internal_energy},
+                     tree::Boundary::open(), &materials);
+  lf2.kick_drift(q, 0.5);
+  EXPECT_DOUBLE_EQ(q.real(Field::internal_energy_half)[0], floor);
+  EXPECT_DOUBLE_EQ(q.real(Field::internal_energy)[0], floor);
+  lf2.final_kick(q, 0.5);
+  EXPECT_EQ(lf2.clamped().kicks, 2);
+  EXPECT_NEAR(lf2.clamped().energy, 3.0 * ((floor - (10.0 - 5e8)) + 5e8), 1e-6);
+
+  Particles g = basalt(-100.0);
+  g.integer(Field::material_id)[0] = 0;  // ideal gas
+  const Leapfrog lf3({Field::position, Field::velocity, Field::internal_energy},
+                     tree::Boundary::open(), &materials);
+  lf3.kick_drift(g, 0.5);
+  EXPECT_EQ(g.real(Field::internal_energy)[0], 0.0);
+}
+
+}  // namespace
+}  // namespace sph::integrator

@@ -281,6 +281,27 @@ TEST(SnapshotBadInput, UnknownMaterialId) {
             std::string::npos);
 }
 
+// u < 0 is refused for an ideal gas or a table (their P and ln u need u >= 0), kept for
+// Tillotson (100s) and custom (900s) IDs, whose floor the run checks once densities are known.
+TEST(SnapshotBadInput, NegativeInternalEnergyOnlyForTillotson) {
+  test::TempDir dir;
+  EXPECT_NE(damaged(dir,
+                    "f['PartType0/MaterialIDs'][3] = 0\n"
+                    "f['PartType0/InternalEnergies'][3] = -2.5")
+                .find("/PartType0/InternalEnergies entry 3 is negative (-2.5) for ideal_gas "
+                      "(material 0): only Tillotson materials take u < 0"),
+            std::string::npos);
+  EXPECT_NE(damaged(dir,
+                    "f['PartType0/MaterialIDs'][4] = 301\n"
+                    "f['PartType0/InternalEnergies'][4] = -1")
+                .find("entry 4 is negative (-1) for sesame_basalt (material 301)"),
+            std::string::npos);
+  EXPECT_EQ(damaged(dir,
+                    "f['PartType0/MaterialIDs'][:] = 103\n"
+                    "f['PartType0/InternalEnergies'][5] = -4.9e4"),
+            "no error");
+}
+
 TEST(SnapshotBadInput, UnwritableFolderLeavesNothing) {
   try {
     write_snapshot("/nonexistent-folder/out.h5", sample_snapshot(5));

@@ -3,7 +3,8 @@
 // wrong in any of them fails here and not only as a slower or unstable run:
 //   CFL:          dt = 2 cfl H / v_sig, H = gamma_K h          (SWIFT's form)
 //   acceleration: dt = accel_factor sqrt(h / |a|)               (Monaghan 1992, sec. 10)
-//   energy:       dt = u_change (u + max(P, 0)/rho + u_floor) / |du/dt|, only where u falls.
+//   energy:       dt = u_change (max(u, 0) + max(P, 0)/rho + u_floor) / |du/dt|, only where
+//                 u falls.
 // Each particle holds one criterion's input; the others' are zero, so they do not apply.
 // Tolerance 1e-15 absolute on steps of 0.008-0.6: the hand values are exact decimals (or
 // sqrt(0.1) to 17 digits) and each formula is a handful of rounded operations (~1e-16).
@@ -94,6 +95,18 @@ TEST(TimeStepFormulas, EnergyUsesUPlusPOverRhoPlusFloor) {
   in.P = -3;
   EXPECT_NEAR(integrator::particle_criteria(particle(in), 0, c, true).energy, 0.25 * 2.5 / 1.8,
               kTol);
+  // u below 0 (a Tillotson particle below its cold curve) counts as zero, so the scale stays
+  // P/rho + u_floor > 0: u = -1, P = 3: 0.25 * (0 + 2 + 0.5) / 1.8 (with u itself the step
+  // would be 0.25 * 1.5 / 1.8, and negative once u < -(P/rho + u_floor)).
+  in.P = 3;
+  in.u = -1;
+  EXPECT_NEAR(integrator::particle_criteria(particle(in), 0, c, true).energy, 0.25 * 2.5 / 1.8,
+              kTol);
+  in.u = -10;
+  EXPECT_NEAR(integrator::particle_criteria(particle(in), 0, c, true).energy, 0.25 * 2.5 / 1.8,
+              kTol);
+  in.P = -3;
+  in.u = 2;
   // The particle's step is the smallest criterion: add v_sig = 100 with h = 1, whose CFL step
   // 2 * 0.2 * 1.936492 / 100 = 0.00774597 is below 0.347.
   in.v_sig = 100;

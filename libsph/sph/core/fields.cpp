@@ -89,7 +89,8 @@ constexpr std::array<FieldInfo, field_count> table{{
 constexpr std::array<Evolution, 4> evolution_table{{
     {Field::position, Field::velocity, Field::count_, false},
     {Field::velocity, Field::acceleration, Field::velocity_half, false},
-    // u >= 0: the kicks clamp u at 0 as SWIFT clamps at its minimal energy (time_step.hpp).
+    // u is held at its material's floor: 0 for an ideal gas (as SWIFT holds its minimal
+    // energy), below 0 for Tillotson (leapfrog.hpp).
     {Field::internal_energy, Field::internal_energy_rate, Field::internal_energy_half, true},
     {Field::deviatoric_stress, Field::deviatoric_stress_rate, Field::deviatoric_stress_half, false},
 }};

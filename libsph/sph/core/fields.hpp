@@ -91,7 +91,9 @@ struct FieldInfo {
 /// checkpoints pick it up without new code.
 struct Evolution {
   Field value, rate, half;
-  bool non_negative;  ///< clamp at 0 after each kick (u >= 0)
+  /// Held at or above a floor after each kick: u at its material's lowest value
+  /// (eos::Materials::lowest_internal_energy; 0 without materials).
+  bool bounded_below;
 };
 
 /// Metadata of one field.

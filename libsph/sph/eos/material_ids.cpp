@@ -1,6 +1,8 @@
 #include "sph/eos/material_ids.hpp"
 
 #include <charconv>
+#include <span>
+#include <sstream>
 
 #include "sph/core/error.hpp"
 
@@ -46,14 +48,30 @@ std::optional<int> material_id_from_string(std::string_view text) {
 }
 
 void check_material_ids(const Particles& p, const std::string& where) {
-  if (!p.has(Field::material_id)) return;
-  const auto mat = p.integer(Field::material_id);
-  for (std::size_t i = 0; i < p.size(); ++i)
+  const bool has_mat = p.has(Field::material_id);
+  const auto mat = has_mat ? p.integer(Field::material_id) : std::span<const std::int64_t>{};
+  for (std::size_t i = 0; i < mat.size(); ++i)
     if (!is_known_material_id(mat[i]))
       throw InputError(where, "/PartType0/MaterialIDs entry " + std::to_string(i) +
                                   ": unknown material ID " + std::to_string(mat[i]) +
                                   " (SWIFT numbering: 0 ideal gas, 100-104 Tillotson, "
                                   "300-307 tables, 400-402 ANEOS, 900-909 custom)");
+  // u < 0: only a Tillotson material takes it (down to -E0 eta^2/2, checked at the run's
+  // start, when densities are known: Materials::lowest_internal_energy); a custom ID's EOS is
+  // the scene's, so the run checks it too. A file without material IDs is an ideal gas.
+  if (!p.has(Field::internal_energy)) return;
+  const auto u = p.real(Field::internal_energy);
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    if (!(u[i] < 0)) continue;
+    const std::int64_t id = has_mat ? mat[i] : 0;
+    const auto type = static_cast<EosType>(id / 100);
+    if (type == EosType::tillotson || type == EosType::custom) continue;
+    std::ostringstream m;
+    m.precision(17);
+    m << "/PartType0/InternalEnergies entry " << i << " is negative (" << u[i] << ") for "
+      << material_name(id) << " (material " << id << "): only Tillotson materials take u < 0";
+    throw InputError(where, m.str());
+  }
 }
 
 }  // namespace sph::eos

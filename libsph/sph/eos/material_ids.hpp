@@ -33,7 +33,8 @@ const std::vector<MaterialIdInfo>& material_ids();
 /// True if `id` is a SWIFT planetary material ID this toolchain knows (built-in or in the
 /// custom range 900-909).
 bool is_known_material_id(std::int64_t id);
-/// InputError(where, ...) naming the first particle whose material ID is not known (set as
+/// InputError(where, ...) naming the first particle whose material ID is not known, or whose
+/// u is negative although its material cannot take it (only Tillotson can; set as
 /// io::ReadOptions::check by the programs that read initial conditions).
 void check_material_ids(const Particles& p, const std::string& where);
 /// The name of a known ID ("id 123" otherwise).

@@ -26,9 +26,12 @@ std::string g(double v) {
 }
 
 // GSL Brent on [lo, hi] (f(lo), f(hi) of opposite signs or zero), relative tolerance 1e-13.
-double brent(const std::function<double(double)>& f, double lo, double hi, const std::string& what) {
+double brent(const std::function<double(double)>& f, double lo, double hi,
+             const std::string& what) {
   gsl_function F;
-  F.function = [](double x, void* p) { return (*static_cast<const std::function<double(double)>*>(p))(x); };
+  F.function = [](double x, void* p) {
+    return (*static_cast<const std::function<double(double)>*>(p))(x);
+  };
   F.params = const_cast<std::function<double(double)>*>(&f);
   gsl_root_fsolver* s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
   gsl_error_handler_t* old = gsl_set_error_handler_off();
@@ -63,14 +66,14 @@ double adiabat_ode(const Material& m, double rho_ref, double u_ref, double rho) 
   };
   gsl_odeiv2_system sys{rhs, nullptr, 1, &ctx};
   const double x0 = std::log(rho_ref), x1 = std::log(rho);
-  gsl_odeiv2_driver* d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd,
-                                                       1e-3 * (x1 - x0), 1e-6, 1e-12);
+  gsl_odeiv2_driver* d =
+      gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-3 * (x1 - x0), 1e-6, 1e-12);
   double x = x0, y[1] = {u_ref};
   const int status = gsl_odeiv2_driver_apply(d, &x, x1, y);
   gsl_odeiv2_driver_free(d);
   if (status != GSL_SUCCESS)
-    throw NumericalError(m.name + ": adiabat integration failed from rho = " + g(rho_ref) +
-                         " to " + g(rho) + " (" + gsl_strerror(status) + ")");
+    throw NumericalError(m.name + ": adiabat integration failed from rho = " + g(rho_ref) + " to " +
+                         g(rho) + " (" + gsl_strerror(status) + ")");
   return y[0];
 }
 
@@ -95,7 +98,8 @@ void Material::finalize(const std::string& where) {
       if (!(p.eta_zero >= 0 && p.eta_min >= p.eta_zero && p.eta_min < 1))
         bad("need 0 <= eta_zero <= eta_min < 1 (eta_zero = " + g(p.eta_zero) +
             ", eta_min = " + g(p.eta_min) + ")");
-      if (!(p.c_min_fraction >= 0)) bad("c_min_fraction = " + g(p.c_min_fraction) + " must be >= 0");
+      if (!(p.c_min_fraction >= 0))
+        bad("c_min_fraction = " + g(p.c_min_fraction) + " must be >= 0");
       if (!std::isfinite(p.P_min)) bad("P_min must be finite");
       const TillotsonParams q = p;
       // u_cold on [1e-4, 50] rho0, 4001 points: dx = 4e-3 in ln rho, Hermite error ~1e-10 relative.
@@ -173,7 +177,9 @@ double material_density(const Material& m, double P, double T) {
     lo = m.table->rho_min();
     hi = m.table->rho_max();
   }
-  auto f = [&](double rho) { return material_pressure(m, rho, material_internal_energy(m, rho, T)) - P; };
+  auto f = [&](double rho) {
+    return material_pressure(m, rho, material_internal_energy(m, rho, T)) - P;
+  };
   // Scan down from the densest state to the first density where P(rho, T) <= P: the root of
   // the condensed branch (the one a hydrostatic body follows).
   const int n = 800;
@@ -188,7 +194,8 @@ double material_density(const Material& m, double P, double T) {
     if (fr <= 0) {
       if (fr == 0) return r;
       // Brent in ln rho: the pressure is smoother there over wide brackets.
-      const double x = brent([&](double xl) { return f(std::exp(xl)); }, std::log(r), std::log(r_prev), what);
+      const double x =
+          brent([&](double xl) { return f(std::exp(xl)); }, std::log(r), std::log(r_prev), what);
       return std::exp(x);
     }
     r_prev = r;
@@ -222,7 +229,9 @@ double material_internal_energy_on_adiabat(const Material& m, double rho_ref, do
 
 // ---- Materials ---------------------------------------------------------------------------
 
-Materials::Materials() { slot_.fill(-1); }
+Materials::Materials() {
+  slot_.fill(-1);
+}
 
 Materials Materials::with_builtins() {
   Materials m;
@@ -280,6 +289,12 @@ std::vector<std::int64_t> Materials::ids() const {
   return v;
 }
 
+bool Materials::lowest_internal_energy_is_zero() const {
+  for (const Material& m : materials_)
+    if (m.kind == EosKind::tillotson) return false;
+  return true;
+}
+
 double Materials::pressure(std::int64_t id, double rho, double u) const {
   return state(id, rho, u).P;
 }
@@ -301,6 +316,8 @@ double Materials::internal_energy_on_adiabat(std::int64_t id, double rho_ref, do
                                              double rho) const {
   return material_internal_energy_on_adiabat(material(id), rho_ref, u_ref, rho);
 }
-double Materials::reference_density(std::int64_t id) const { return material(id).rho_ref; }
+double Materials::reference_density(std::int64_t id) const {
+  return material(id).rho_ref;
+}
 
 }  // namespace sph::eos

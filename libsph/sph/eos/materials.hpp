@@ -83,6 +83,17 @@ class Materials {
     return evaluate_state(*m, rho, u);
   }
   double pressure(std::int64_t material_id, double rho, double u) const;
+  /// The floor of u at density rho (J/kg), held by the kicks and checked after each step:
+  /// ideal gas and tables 0 (P < 0, or no ln u); Tillotson -E0 eta^2/2 (see
+  /// tillotson_lowest_internal_energy). 0 for an ID without a material.
+  double lowest_internal_energy(std::int64_t material_id, double rho) const {
+    const Material* m = lookup(material_id);
+    if (m == nullptr || m->kind != EosKind::tillotson) return 0.0;
+    return tillotson_lowest_internal_energy(m->tillotson, rho);
+  }
+  /// True when every material's floor of u is 0 (no Tillotson material): the kicks then hold
+  /// u >= 0 without looking up materials.
+  bool lowest_internal_energy_is_zero() const;
   double sound_speed(std::int64_t material_id, double rho, double u) const {
     return state(material_id, rho, u).c;
   }

@@ -2,21 +2,52 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <span>
 #include <utility>
 
 namespace sph::integrator {
 namespace {
 
-// q = q_from + r dt/2, every component (clamped at 0 for non-negative quantities).
-void half_kick(Particles& p, const Evolution& e, Field from, Field to, double half) {
+// The floor of a bounded quantity (u) at particle i: its material's lowest u at its current
+// density. ZeroFloor where every material's floor is 0 (ideal gas, tables): no lookups, and
+// the same operations as a plain u >= 0 clamp.
+struct ZeroFloor {
+  double operator()(std::size_t) const { return 0.0; }
+};
+struct MaterialFloor {
+  const eos::Materials& materials;
+  std::span<const std::int64_t> material_id;
+  std::span<const double> density;
+  double operator()(std::size_t i) const {
+    return materials.lowest_internal_energy(material_id[i], density[i]);
+  }
+};
+
+// Calls body(floor) with the floor that applies to `p`.
+template <class Body>
+void with_floor(const Particles& p, const eos::Materials* materials, Body&& body) {
+  if (materials == nullptr || materials->lowest_internal_energy_is_zero() ||
+      !p.has(Field::material_id) || !p.has(Field::density)) {
+    body(ZeroFloor{});
+    return;
+  }
+  body(MaterialFloor{*materials, p.integer(Field::material_id), p.real(Field::density)});
+}
+
+// q = q_from + r dt/2, every component (held at the floor for bounded quantities).
+void half_kick(Particles& p, const Evolution& e, Field from, Field to, double half,
+               const eos::Materials* materials) {
   const std::size_t n = p.size();
   for (int c = 0; c < component_count(info(e.value).kind); ++c) {
     const auto q = std::as_const(p).component(from, c);
     const auto r = std::as_const(p).component(e.rate, c);
     auto out = p.component(to, c);
-    if (e.non_negative) {
+    if (e.bounded_below) {
+      with_floor(p, materials, [&](const auto& floor) {
 #pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) out[i] = std::max(0.0, q[i] + half * r[i]);
+        for (std::size_t i = 0; i < n; ++i) out[i] = std::max(floor(i), q[i] + half * r[i]);
+      });
     } else {
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) out[i] = q[i] + half * r[i];
@@ -27,18 +58,22 @@ void half_kick(Particles& p, const Evolution& e, Field from, Field to, double ha
 // The first half kick and the prediction in one pass: q_half = q + r dt/2, q = q_half + r dt/2
 // (the same element-wise operations, in the same loop, as every earlier version of the step,
 // so that the compiler contracts them the same way and results stay bit for bit).
-void kick_and_predict(Particles& p, const Evolution& e, double half) {
+void kick_and_predict(Particles& p, const Evolution& e, double half,
+                      const eos::Materials* materials) {
   const std::size_t n = p.size();
   for (int c = 0; c < component_count(info(e.value).kind); ++c) {
     auto q = p.component(e.value, c);
     auto qh = p.component(e.half, c);
     const auto r = std::as_const(p).component(e.rate, c);
-    if (e.non_negative) {
+    if (e.bounded_below) {
+      with_floor(p, materials, [&](const auto& floor) {
 #pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        qh[i] = std::max(0.0, q[i] + half * r[i]);
-        q[i] = std::max(0.0, qh[i] + half * r[i]);
-      }
+        for (std::size_t i = 0; i < n; ++i) {
+          const double lowest = floor(i);
+          qh[i] = std::max(lowest, q[i] + half * r[i]);
+          q[i] = std::max(lowest, qh[i] + half * r[i]);
+        }
+      });
     } else {
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
@@ -81,26 +116,29 @@ Field drifted_by(const Evolution& e) {
 
 }  // namespace
 
-// Only over the scalar non-negative quantities (u; energy is m u). The count is an exact
-// parallel reduction; the energy, when anything was clamped, a serial sum in particle order,
-// so that neither depends on the thread count.
+// Only over the scalar bounded quantities (u; energy is m u). The count is an exact parallel
+// reduction; the energy, when anything was clamped, a serial sum in particle order, so that
+// neither depends on the thread count.
 void Leapfrog::record_clamp(const Particles& p, const Evolution& e, Field from, double half) const {
-  if (!e.non_negative || info(e.value).kind != FieldKind::real || !p.has(Field::mass)) return;
+  if (!e.bounded_below || info(e.value).kind != FieldKind::real || !p.has(Field::mass)) return;
   const auto q = p.component(from, 0);
   const auto r = p.component(e.rate, 0);
   const auto m = p.real(Field::mass);
   const std::size_t n = p.size();
-  long below = 0;
+  with_floor(p, materials_, [&](const auto& floor) {
+    long below = 0;
 #pragma omp parallel for schedule(static) reduction(+ : below)
-  for (std::size_t i = 0; i < n; ++i) below += q[i] + half * r[i] < 0 ? 1 : 0;
-  if (below == 0) return;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double k = q[i] + half * r[i];
-    if (k < 0) {
-      ++clamped_.kicks;
-      clamped_.energy -= m[i] * k;
+    for (std::size_t i = 0; i < n; ++i) below += q[i] + half * r[i] < floor(i) ? 1 : 0;
+    if (below == 0) return;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double k = q[i] + half * r[i];
+      const double lowest = floor(i);
+      if (k < lowest) {
+        ++clamped_.kicks;
+        clamped_.energy += m[i] * (lowest - k);
+      }
     }
-  }
+  });
 }
 
 bool Leapfrog::kicked(const Evolution& e) const {
@@ -116,7 +154,7 @@ void Leapfrog::kick_drift(Particles& p, double dt) const {
     if (drifted != Field::count_)
       kick_drift_predict(p, e, drifted, boundary_, dt);
     else
-      kick_and_predict(p, e, 0.5 * dt);
+      kick_and_predict(p, e, 0.5 * dt, materials_);
   }
 }
 
@@ -124,7 +162,7 @@ void Leapfrog::final_kick(Particles& p, double dt) const {
   for (const Evolution& e : evolved_quantities()) {
     if (!kicked(e)) continue;
     record_clamp(p, e, e.half, 0.5 * dt);
-    half_kick(p, e, e.half, e.value, 0.5 * dt);
+    half_kick(p, e, e.half, e.value, 0.5 * dt, materials_);
   }
 }
 

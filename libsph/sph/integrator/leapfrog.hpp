@@ -6,11 +6,14 @@
 //   final_kick:  q = q_half + r_new dt/2         (after the derivatives at the new positions)
 // A quantity is integrated only when the scene has a stage that sets its rate (`active`), so
 // a field that an IC carries but no effect evolves stays as it is. Element-wise, no sums: the
-// result does not depend on the thread count.
+// result does not depend on the thread count. u is held at its material's floor (0 for an
+// ideal gas, -E0 eta^2/2 for Tillotson: eos::Materials::lowest_internal_energy); what the
+// floor adds is recorded, since a floor that creates energy is numerical trouble.
 #include <utility>
 #include <vector>
 
 #include "sph/core/particles.hpp"
+#include "sph/eos/materials.hpp"
 #include "sph/tree/boundary.hpp"
 
 namespace sph::integrator {
@@ -18,16 +21,18 @@ namespace sph::integrator {
 class Leapfrog {
  public:
   /// `evolved`: the values whose rates the scene's stages set (position and velocity always).
-  Leapfrog(std::vector<Field> evolved, tree::Boundary boundary)
-      : evolved_(std::move(evolved)), boundary_(boundary) {}
+  /// `materials` (kept by pointer; may be null: floor 0) give the floor of u.
+  Leapfrog(std::vector<Field> evolved, tree::Boundary boundary,
+           const eos::Materials* materials = nullptr)
+      : evolved_(std::move(evolved)), boundary_(boundary), materials_(materials) {}
 
   /// First half kick, drift (positions wrapped into a periodic box) and prediction.
   void kick_drift(Particles& p, double dt) const;
   /// Second half kick with the new rates.
   void final_kick(Particles& p, double dt) const;
 
-  /// What the clamp at 0 of non-negative quantities (u) added over the run: the half kicks
-  /// (first and second) whose value it raised, and m (0 - (q + r dt/2)) summed over them, J.
+  /// What the floor of bounded quantities (u) added over the run: the half kicks (first and
+  /// second) whose value it raised, and m (floor - (q + r dt/2)) summed over them, J.
   /// A floor that creates energy is numerical trouble: the run summary reports it.
   struct ClampRecord {
     long kicks = 0;
@@ -40,6 +45,7 @@ class Leapfrog {
   void record_clamp(const Particles& p, const Evolution& e, Field from, double half) const;
   std::vector<Field> evolved_;
   tree::Boundary boundary_;
+  const eos::Materials* materials_;
   mutable ClampRecord clamped_;
 };
 

@@ -35,9 +35,9 @@ void print_run_summary(const std::string& program, const RunSummary& s, const Ph
                program.c_str(), s.energy_drift, s.momentum_drift, s.angular_momentum_drift);
   if (s.clamped_kicks > 0)
     std::fprintf(stderr,
-                 "%s: warning: the u >= 0 floor held %ld half kicks of u at 0, adding %.3e of the "
-                 "energy scale (energy the floor creates, e.g. compressed Tillotson material "
-                 "whose cold pressure still works at u = 0)\n",
+                 "%s: warning: the floor of u (0 for an ideal gas or a table, -E0 eta^2/2 for "
+                 "Tillotson) held %ld half kicks, adding %.3e of the energy scale (energy the "
+                 "floor creates)\n",
                  program.c_str(), s.clamped_kicks, s.clamp_energy);
   std::string phases;
   double total = 0;

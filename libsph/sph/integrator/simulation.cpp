@@ -45,7 +45,7 @@ class Simulation {
         p_(std::move(state.particles)),
         time_(state.header.time),
         recipe_(scene, p_),
-        leapfrog_(recipe_.evolved(), recipe_.boundary()) {
+        leapfrog_(recipe_.evolved(), recipe_.boundary(), &recipe_.materials()) {
     header_ = state.header;
     header_.periodic = recipe_.boundary().any_periodic();
     if (scene_.box)
@@ -252,11 +252,20 @@ class Simulation {
       const auto u = std::as_const(p_).real(Field::internal_energy);
       const auto h = std::as_const(p_).real(Field::smoothing_length);
       const auto P = std::as_const(p_).real(Field::pressure);
+      const bool has_mat = p_.has(Field::material_id);
+      const auto mat =
+          has_mat ? std::as_const(p_).integer(Field::material_id) : std::span<const std::int64_t>{};
+      const auto lowest_u = [&](std::size_t i) {  // the kicks' floor (Leapfrog)
+        return has_mat ? recipe_.materials().lowest_internal_energy(mat[i], rho[i]) : 0.0;
+      };
       for (std::size_t i = 0; i < n; ++i) {
         if (!(rho[i] > 0) || !std::isfinite(rho[i]))
           what = "density is " + fmt("%g", rho[i]);
-        else if (!(u[i] >= 0) || !std::isfinite(u[i]))
+        else if (!std::isfinite(u[i]))
           what = "internal energy is " + fmt("%g", u[i]);
+        else if (!(u[i] >= lowest_u(i)))
+          what = "internal energy is " + fmt("%g", u[i]) + " J/kg, below its floor " +
+                 fmt("%g", lowest_u(i)) + " J/kg";
         else if (!(h[i] > 0) || !std::isfinite(h[i]))
           what = "smoothing length is " + fmt("%g", h[i]);
         else if (!std::isfinite(P[i]))

@@ -39,7 +39,7 @@ struct RunSummary {
   double energy_drift = 0;        ///< |E_tot - E_tot(0)| / (|E_kin| + |E_int| + |E_pot|)(0)
   double momentum_drift = 0;      ///< |p - p(0)| / sum m|v| (max over the run)
   double angular_momentum_drift = 0;
-  /// The u >= 0 clamp of the kicks (Leapfrog::ClampRecord): half kicks it raised, and the
+  /// The floor of u in the kicks (Leapfrog::ClampRecord): half kicks it raised, and the
   /// energy it added relative to the energy scale of energy_drift.
   long clamped_kicks = 0;
   double clamp_energy = 0;

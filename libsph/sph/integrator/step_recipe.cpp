@@ -189,8 +189,9 @@ TimeStepCriteria StepRecipe::criteria(const Particles& p) const {
   crit.accel_factor = scene_.hydro->accel_factor;
   crit.u_change = scene_.hydro->u_change;
   crit.kernel_gamma = kernels::kernel_gamma(scene_.hydro->kernel, scene_.run.dimension);
-  // u_floor = 1e-3 of the mass-weighted mean u (serial sum: thread-count independent).
-  crit.u_floor = 1e-3 * mass_weighted_mean(p, Field::internal_energy);
+  // u_floor = 1e-3 of the mass-weighted mean u (serial sum: thread-count independent); not
+  // below 0, where u < 0 is allowed (Tillotson).
+  crit.u_floor = std::max(0.0, 1e-3 * mass_weighted_mean(p, Field::internal_energy));
   return crit;
 }
 

@@ -48,6 +48,7 @@ class StepRecipe {
   /// The evolved values whose rates the scene's stages set (for the leapfrog).
   std::vector<Field> evolved() const;
   const tree::Boundary& boundary() const { return boundary_; }
+  const eos::Materials& materials() const { return materials_; }
   /// Gravity's own split of its time and its interactions, over the run.
   const GravityTotals& gravity_totals() const { return gravity_totals_; }
   /// Gravity's time-step criterion, kept across a checkpoint.

@@ -24,12 +24,15 @@ CriterionSteps particle_criteria(const Particles& p, std::size_t i, const TimeSt
     const double w = p.has(Field::pressure) && p.has(Field::density)
                          ? std::max(p.real(Field::pressure)[i], 0.0) / p.real(Field::density)[i]
                          : 0.0;
-    dt.energy = c.u_change * (u + w + c.u_floor) / -du;
+    // max(u, 0): u may lie below 0 where its material allows it (Tillotson, leapfrog.hpp);
+    // there the scale is the adiabatic one, P/rho.
+    dt.energy = c.u_change * (std::max(u, 0.0) + w + c.u_floor) / -du;
   }
   return dt;
 }
 
-double particle_time_step(const Particles& p, std::size_t i, const TimeStepCriteria& c, bool hydro) {
+double particle_time_step(const Particles& p, std::size_t i, const TimeStepCriteria& c,
+                          bool hydro) {
   return particle_criteria(p, i, c, hydro).min();
 }
 

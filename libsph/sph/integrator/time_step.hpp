@@ -3,13 +3,13 @@
 // that power-of-two time-step bins can follow without changing the criteria.
 //   CFL:          dt_i = 2 cfl H_i / v_sig,i       (SWIFT's form, H = gamma_K h)
 //   acceleration: dt_i = accel_factor sqrt(h_i / |a_i|)  (Monaghan 1992, sec. 10)
-//   energy:       dt_i = u_change (u_i + P_i/rho_i + u_floor) / |du_i/dt|  where u falls.
-//                 du/dt = -(P/rho) div v + heating, so on this scale the criterion limits the
-//                 relative change of u or of the volume per step (for an ideal gas the scale
-//                 is gamma u). With u alone, expanding compressed Tillotson material (cold
-//                 pressure > 0 at u = 0, the kicks clamp u at 0 as SWIFT clamps at its minimal
-//                 energy) set steps of 0.02 s in a giant impact whose CFL step is ~20 s.
-//                 u_floor (1e-3 of the mean u) keeps the step finite where P <= 0 too.
+//   energy:       dt_i = u_change (max(u_i, 0) + P_i/rho_i + u_floor) / |du_i/dt|  where u
+//                 falls. du/dt = -(P/rho) div v + heating, so on this scale the criterion
+//                 limits the relative change of u or of the volume per step (for an ideal gas
+//                 the scale is gamma u). With u alone, expanding compressed Tillotson material
+//                 (cold pressure > 0 at u ~ 0, and u may go below 0 there: leapfrog.hpp) set
+//                 steps of 0.02 s in a giant impact whose CFL step is ~20 s.
+//                 u_floor (1e-3 of the mean u, at least 0) keeps the step finite where P <= 0.
 #include <algorithm>
 #include <cstddef>
 #include <limits>

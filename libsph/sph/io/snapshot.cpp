@@ -456,11 +456,7 @@ void validate_particles(const Particles& p, const std::string& where) {
   };
   positive(Field::mass);
   positive(Field::smoothing_length);
-  if (p.has(Field::internal_energy)) {
-    const auto u = p.real(Field::internal_energy);
-    for (std::size_t i = 0; i < n; ++i)
-      if (u[i] < 0) bad_value(Field::internal_energy, i, u[i], "is negative");
-  }
+  // The sign of u is the materials' to judge (eos::check_material_ids): Tillotson takes u < 0.
   if (p.has(Field::density)) {
     const auto rho = p.real(Field::density);
     for (std::size_t i = 0; i < n; ++i)
