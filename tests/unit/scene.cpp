@@ -61,7 +61,7 @@ gamma = 1.4
   EXPECT_EQ(s.artificial_viscosity->beta, 2.0);
   EXPECT_FALSE(s.artificial_viscosity->balsara);
   EXPECT_FALSE(s.self_gravity->kernel_softening);
-  EXPECT_EQ(s.self_gravity->fixed_softening, 100.0);
+  EXPECT_EQ(s.self_gravity->solver.epsilon, 100.0);
   EXPECT_EQ(s.box->periodic[1], 0.0);  // periodic lengths with gravity: PeriodicBoxRefuses...
   ASSERT_EQ(s.materials.count(0), 1u);
   EXPECT_EQ(s.materials.at(0).count("gamma"), 1u);
@@ -145,7 +145,7 @@ TEST(Scene, SetOverridesAnyEntry) {
   EXPECT_EQ(s.hydro->kernel, kernels::KernelType::wendland_c4);
   EXPECT_EQ(s.run.t_end, 3.0);
   ASSERT_TRUE(s.self_gravity);
-  EXPECT_EQ(s.self_gravity->opening_angle, 0.7);
+  EXPECT_EQ(s.self_gravity->solver.theta, 0.7);
   // Typed: the number itself, not its text.
   EXPECT_EQ(std::get<double>(s.materials.at(101).at("rho0")), 2700.0);
   EXPECT_THROW(parse_scene("[run]\nt_end = 1\n", "s", ".", {"hydr.eta=1"}), UsageError);

@@ -168,10 +168,10 @@ scene::Scene body_scene(const BodySceneSpec& spec) {
   av.balsara = true;
   sc.artificial_viscosity = av;
   scene::GravityConfig g;
-  g.mode = "tree";
-  g.opening_angle = spec.opening_angle;
+  g.solver.mode = gravity::GravityMode::tree;
+  g.solver.theta = spec.opening_angle;
   g.kernel_softening = true;
-  g.gravitational_constant = constants::G;
+  g.solver.G = constants::G;
   sc.self_gravity = g;
   if (spec.damping_timescale > 0) {
     scene::DampingConfig d;

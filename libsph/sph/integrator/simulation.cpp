@@ -215,8 +215,7 @@ class Simulation {
     c2 /= mass;
     const double radius = 0.5 * extent();
     if (!(c2 > 0) || !(radius > 0)) return;
-    const double G =
-        scene_.self_gravity ? scene_.self_gravity->gravitational_constant : constants::G;
+    const double G = scene_.self_gravity ? scene_.self_gravity->solver.G : constants::G;
     const double ratio = G * mass / (radius * c2);
     std::ostringstream m_text;
     m_text.precision(3);

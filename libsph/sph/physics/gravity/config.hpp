@@ -1,32 +1,36 @@
 #pragma once
-// [self_gravity]: the scene's choice of gravity solver and softening (the stage maps it onto
-// gravity::GravityConfig, physics/gravity/self_gravity.hpp). Keys declared once
-// (scene/section_keys.hpp).
+// [self_gravity]: the solver's configuration itself (gravity::GravityConfig: mode, opening
+// angle, relative criterion, G), read in place, plus what only the stage needs: the softening
+// choice (kernel softening takes the SPH kernel's own potential, which needs [hydro]'s kernel:
+// the stage resolves it, physics/gravity/self_gravity.hpp), the potential output and the
+// time-step factor. Keys declared once (scene/section_keys.hpp).
+#include <optional>
 #include <string>
 
-#include "sph/core/constants.hpp"
+#include "sph/gravity/gravity.hpp"
 
 namespace sph::physics {
 
 struct GravityConfig {
-  std::string mode = "tree";  ///< tree | direct
-  double opening_angle = 0.5;
-  double relative_criterion = 0;  ///< 0: geometric only
-  bool kernel_softening = true;   ///< true: each particle's h; false: fixed_softening
-  double fixed_softening = 0;     ///< m
-  double gravitational_constant = constants::G;
+  gravity::GravityConfig solver;  ///< softening and epsilon are set by the stage
+  bool kernel_softening = true;   ///< true: each particle's h; false: solver.epsilon (m)
   bool write_potential = false;
   double time_step_factor = 0.025;  ///< dt = f sqrt(eps/|a|) (SWIFT's gravity eta)
 };
 
 template <class Keys>
 void declare_keys(Keys& k, GravityConfig& c) {
-  k.word("mode", c.mode, {"tree", "direct"});
-  k.positive("opening_angle", c.opening_angle);
-  k.number("relative_criterion", c.relative_criterion);
+  k.parsed("mode", c.solver.mode, "\"tree\" or \"direct\"",
+           [](const std::string& t) -> std::optional<gravity::GravityMode> {
+             if (t == "tree") return gravity::GravityMode::tree;
+             if (t == "direct") return gravity::GravityMode::direct;
+             return std::nullopt;
+           });
+  k.positive("opening_angle", c.solver.theta);
+  k.number("relative_criterion", c.solver.relative_alpha);
   // "kernel", or a fixed softening length in m.
-  k.length_or_word("softening", c.fixed_softening, "kernel", c.kernel_softening);
-  k.positive("gravitational_constant", c.gravitational_constant);
+  k.length_or_word("softening", c.solver.epsilon, "kernel", c.kernel_softening);
+  k.positive("gravitational_constant", c.solver.G);
   k.boolean("write_potential", c.write_potential);
   k.positive("time_step_factor", c.time_step_factor);
 }

@@ -14,13 +14,9 @@ SelfGravity::SelfGravity(const scene::GravityConfig& g,
       kernel_(hydro ? hydro->kernel : kernels::KernelType::wendland_c2),
       dimension_(dimension),
       time_step_(std::numeric_limits<double>::infinity()) {
-  solver_.mode = g.mode == "direct" ? gravity::GravityMode::direct : gravity::GravityMode::tree;
-  solver_.theta = g.opening_angle;
-  solver_.relative_alpha = g.relative_criterion;
-  solver_.G = g.gravitational_constant;
+  solver_ = g.solver;
   if (!g.kernel_softening) {
     solver_.softening = gravity::SofteningKind::fixed;
-    solver_.epsilon = g.fixed_softening;
   } else {
     // Softening with the SPH kernel of each particle's h (Price & Monaghan 2007): the cubic
     // spline's own softened potential, Wendland C2's for the Wendland family and the Gaussian

@@ -1,7 +1,8 @@
 #pragma once
-// The self-gravity stage of a step: the scene's [self_gravity] mapped once onto the solver
-// (gravity/gravity.hpp), the acceleration added to the particles', the potential, and the
-// gravity time-step criterion dt = sqrt(2 eta eps / |a|) (GADGET-2 eq. 34, SWIFT).
+// The self-gravity stage of a step: the scene's [self_gravity] (the solver's configuration,
+// gravity/gravity.hpp) with its softening resolved against [hydro]'s kernel, the acceleration added
+// to the particles', the potential, and the gravity time-step criterion dt = sqrt(2 eta eps / |a|)
+// (GADGET-2 eq. 34, SWIFT).
 #include <optional>
 #include <string>
 #include <vector>
