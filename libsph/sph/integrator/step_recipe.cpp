@@ -16,24 +16,11 @@
 namespace sph::integrator {
 namespace {
 
-// The fields each effect reads or writes, allocated once at set-up (an effect left out
-// allocates nothing), with the half-step copies of the values it evolves (core/fields.cpp).
+// The fields every scene needs; each effect declares its own beside its configuration
+// (physics/<effect>/config.hpp), allocated once at set-up (an effect left out allocates
+// nothing), half-step copies of the values it evolves included (core/fields.cpp).
 constexpr std::array base_fields{Field::position, Field::velocity, Field::mass, Field::acceleration,
                                  Field::velocity_half};
-constexpr std::array hydro_fields{Field::smoothing_length,
-                                  Field::internal_energy,
-                                  Field::material_id,
-                                  Field::density,
-                                  Field::pressure,
-                                  Field::sound_speed,
-                                  Field::internal_energy_rate,
-                                  Field::grad_h,
-                                  Field::velocity_divergence,
-                                  Field::velocity_curl,
-                                  Field::signal_velocity,
-                                  Field::neighbour_count,
-                                  Field::internal_energy_half};
-constexpr std::array gravity_fields{Field::potential};
 
 template <std::size_t N>
 void require(Particles& p, const std::array<Field, N>& fields) {
@@ -72,11 +59,11 @@ StepRecipe::StepRecipe(const scene::Scene& scene, Particles& p)
     for (std::size_t i = 0; i < id.size(); ++i) id[i] = static_cast<std::int64_t>(i + 1);
   }
   if (scene_.hydro) {
-    require(p, hydro_fields);
+    require(p, physics::hydro_fields);
     materials_ = configure_materials(scene_, p);
   }
   if (scene_.self_gravity) {
-    require(p, gravity_fields);
+    require(p, physics::gravity_fields);
     self_gravity_.emplace(*scene_.self_gravity, scene_.hydro, scene_.run.dimension, p, scene_.path);
   }
   search_.share_tree(&tree_);
@@ -84,7 +71,8 @@ StepRecipe::StepRecipe(const scene::Scene& scene, Particles& p)
 
 std::vector<Field> StepRecipe::evolved() const {
   std::vector<Field> e{Field::position, Field::velocity};
-  if (scene_.hydro) e.push_back(Field::internal_energy);
+  if (scene_.hydro)
+    for (Field f : physics::hydro_evolved) e.push_back(f);
   return e;
 }
 

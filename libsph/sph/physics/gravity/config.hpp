@@ -4,12 +4,17 @@
 // choice (kernel softening takes the SPH kernel's own potential, which needs [hydro]'s kernel:
 // the stage resolves it, physics/gravity/self_gravity.hpp), the potential output and the
 // time-step factor. Keys declared once (scene/section_keys.hpp).
+#include <array>
 #include <optional>
 #include <string>
 
+#include "sph/core/fields.hpp"
 #include "sph/gravity/gravity.hpp"
 
 namespace sph::physics {
+
+/// The fields the self-gravity stage writes besides the acceleration (allocated at set-up).
+inline constexpr std::array gravity_fields{Field::potential};
 
 struct GravityConfig {
   gravity::GravityConfig solver;  ///< softening and epsilon are set by the stage

@@ -2,10 +2,12 @@
 // [hydro]: the SPH density, h and the pressure force (physics/hydro/). Its keys, defaults and
 // checks are declared once, by declare_keys below, which the scene reader and the scene's
 // schema both walk (scene/section_keys.hpp).
+#include <array>
 #include <limits>
 #include <optional>
 #include <string>
 
+#include "sph/core/fields.hpp"
 #include "sph/kernels/kernel_type.hpp"
 
 namespace sph::physics {
@@ -24,6 +26,24 @@ enum class DensityEstimate {
 /// "standard" | "interface"; throws InputError(where, ...) for anything else.
 DensityEstimate parse_density_estimate(const std::string& text, const std::string& where);
 const char* density_estimate_name(DensityEstimate e);
+
+/// The fields the hydro stages (density, EOS, forces) read or write, allocated at set-up,
+/// with the half-step copy of the value they evolve.
+inline constexpr std::array hydro_fields{Field::smoothing_length,
+                                         Field::internal_energy,
+                                         Field::material_id,
+                                         Field::density,
+                                         Field::pressure,
+                                         Field::sound_speed,
+                                         Field::internal_energy_rate,
+                                         Field::grad_h,
+                                         Field::velocity_divergence,
+                                         Field::velocity_curl,
+                                         Field::signal_velocity,
+                                         Field::neighbour_count,
+                                         Field::internal_energy_half};
+/// The values whose rates the hydro stages set (the leapfrog integrates them).
+inline constexpr std::array hydro_evolved{Field::internal_energy};
 
 struct HydroConfig {
   kernels::KernelType kernel = kernels::KernelType::wendland_c2;
