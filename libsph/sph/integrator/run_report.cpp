@@ -39,6 +39,13 @@ void print_run_summary(const std::string& program, const RunSummary& s, const Ph
                  "Tillotson) held %ld half kicks, adding %.3e of the energy scale (energy the "
                  "floor creates)\n",
                  program.c_str(), s.clamped_kicks, s.clamp_energy);
+  if (s.omega_floored > 0 || s.interface_floored > 0)
+    std::fprintf(stderr,
+                 "%s: warning: the density's safeguards acted in %ld particle-steps (Omega outside "
+                 "(0.2, inf) replaced by 1) and %ld (interface estimate, 1 - F held at 0.1): "
+                 "there the force is not the exact gradient of the density, and energy is not "
+                 "conserved exactly\n",
+                 program.c_str(), s.omega_floored, s.interface_floored);
   std::string phases;
   double total = 0;
   for (double x : timer.total()) total += x;

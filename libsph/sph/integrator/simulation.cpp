@@ -149,6 +149,8 @@ class Simulation {
     s.energy_drift = e_scale > 0 ? std::abs(end.total() - initial_.total()) / e_scale : 0;
     s.clamped_kicks = leapfrog_.clamped().kicks;
     s.clamp_energy = e_scale > 0 ? leapfrog_.clamped().energy / e_scale : 0;
+    s.omega_floored = recipe_.density_floors().omega;
+    s.interface_floored = recipe_.density_floors().interface;
     s.momentum_drift = drift_.momentum();
     s.angular_momentum_drift = drift_.angular_momentum();
     s.snapshots_written = snapshots_written_;

@@ -43,6 +43,10 @@ struct RunSummary {
   /// energy it added relative to the energy scale of energy_drift.
   long clamped_kicks = 0;
   double clamp_energy = 0;
+  /// The density stage's safeguards (StepRecipe::DensityFloors), in particle-steps of this
+  /// process: Omega replaced by 1, the interface estimate's 1 - F floored at 0.1.
+  long omega_floored = 0;
+  long interface_floored = 0;
   int snapshots_written = 0;
   /// This process's steps by what set them (index: integrator::StepLimit).
   std::array<long, step_limit_count> steps_limited_by{};

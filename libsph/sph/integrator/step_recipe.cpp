@@ -141,6 +141,9 @@ void StepRecipe::sort_and_build_tree(Particles& p, bool keep_previous_accelerati
 void StepRecipe::density(Particles& p, long step, double time) {
   try {
     density_stats_ = physics::compute_density(p, search_, *scene_.hydro, scene_.run.dimension);
+    density_floors_.omega +=
+        static_cast<long>(density_stats_.omega_floored + density_stats_.interface_omega_floored);
+    density_floors_.interface += static_cast<long>(density_stats_.interface_floored);
   } catch (const NumericalError& e) {
     std::ostringstream m;
     m << e.what() << " at step " << step << ", t = " << time << " s";

@@ -51,6 +51,12 @@ class StepRecipe {
   const eos::Materials& materials() const { return materials_; }
   /// Gravity's own split of its time and its interactions, over the run.
   const GravityTotals& gravity_totals() const { return gravity_totals_; }
+  /// The density stage's safeguards over the run, in particle-steps: Omega replaced by 1
+  /// (standard and interface estimates) and the interface estimate's 1 - F floored.
+  struct DensityFloors {
+    long omega = 0, interface = 0;
+  };
+  const DensityFloors& density_floors() const { return density_floors_; }
   /// Gravity's time-step criterion, kept across a checkpoint.
   double gravity_time_step() const;
   void restore_gravity_time_step(double dt);
@@ -72,6 +78,7 @@ class StepRecipe {
   physics::DensityStats density_stats_;
   std::vector<double> prev_x_, prev_y_, prev_z_;  // last step's acceleration (relative criterion)
   GravityTotals gravity_totals_;
+  DensityFloors density_floors_;
 };
 
 }  // namespace sph::integrator

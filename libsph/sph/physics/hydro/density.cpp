@@ -36,10 +36,10 @@ constexpr int max_newton_iterations = 50;
 // the kernel polynomial over that short list.
 struct Work {
   std::vector<std::uint32_t> cand_idx, stack;
-  std::vector<double> gx, gy, gz, gm;           // group candidates
-  std::vector<std::int64_t> gmat;               // their materials (interface estimate only)
-  std::vector<double> tr2;                      // r^2 to each group candidate (per i)
-  std::vector<double> r, m, dx, dy, dz;         // kept candidates of particle i
+  std::vector<double> gx, gy, gz, gm;    // group candidates
+  std::vector<std::int64_t> gmat;        // their materials (interface estimate only)
+  std::vector<double> tr2;               // r^2 to each group candidate (per i)
+  std::vector<double> r, m, dx, dy, dz;  // kept candidates of particle i
   std::vector<std::int64_t> mat;
   std::vector<double> wf, wg;       // interface: m_j f and m_j (d f + q f') per kept
   std::vector<double> key;          //   1 for a foreign neighbour, -1 otherwise
@@ -100,8 +100,7 @@ struct DensitySolver {
 
   // sum_j m_j f(q_j) and sum_j m_j (d f + q f') over the kept list at smoothing length hh;
   // rho = C H^-d sum m f and d rho/dh = -C H^-d / h sum m (d f + q f') (kernel_eval.hpp).
-  static void sums(const Work& w, std::size_t nc, double hh, double& rho_sum,
-                   double& drho_dh) {
+  static void sums(const Work& w, std::size_t nc, double hh, double& rho_sum, double& drho_dh) {
     const double h_inv = 1.0 / hh;
     const double H_inv = h_inv * (1.0 / K::gamma);
     const double c = K::norm * kernels::detail::ipow<Dim>(H_inv);
@@ -122,7 +121,7 @@ struct DensitySolver {
   // Returns false if h_i would need a search radius beyond `search_radius`.
   bool solve(std::uint32_t i, Work& w, std::size_t nc, double search_radius,
              std::size_t& iterations, std::size_t& pairs, std::size_t& clamped,
-             InterfaceBuffer* ib) {
+             std::size_t& omega_floored, InterfaceBuffer* ib) {
     const double mi = m[i];
     double hi = h[i];
     double rho_sum = 0, drho_dh = 0;
@@ -237,8 +236,11 @@ struct DensitySolver {
     rho[i] = rs;
     const double om = cfg.fixed_h ? 1.0 : 1.0 + hi / (Dim * rs) * dr;
     // Omega can approach zero or go negative for pathological neighbour sets; the force
-    // then divides by it, so it is bounded (as Phantom guards its grad-h term).
-    omega[i] = (om > 0.2 && std::isfinite(om)) ? om : 1.0;
+    // then divides by it, so it is bounded (as Phantom guards its grad-h term). The force is
+    // then not the exact gradient of the density sum: counted, and reported by the run.
+    const bool omega_ok = om > 0.2 && std::isfinite(om);
+    omega[i] = omega_ok ? om : 1.0;
+    omega_floored += omega_ok ? 0 : 1;
     const double norm = 1.0 / (omega[i] * rs);
     div_v[i] = -norm * div;
     curl_v[i] = norm * std::sqrt(cx * cx + cy * cy + cz * cz);
@@ -337,7 +339,8 @@ void interface_sweeps(std::span<double> rho, std::span<double> omega, std::span<
     if (change < interface_sweep_tolerance) break;
   }
   stats.interface_floored = floored;
-#pragma omp parallel for if (parallel) schedule(static)
+  std::size_t omega_floored = 0;
+#pragma omp parallel for if (parallel) schedule(static) reduction(+ : omega_floored)
   for (std::int64_t t = 0; t < m; ++t) {
     const Ref& ref = refs[static_cast<std::size_t>(t)];
     const InterfaceBuffer::Segment& seg = ref.b->segments[ref.s];
@@ -355,8 +358,11 @@ void interface_sweeps(std::span<double> rho, std::span<double> omega, std::span<
     const double left = std::max(1.0 - F, interface_min_fraction);
     const double drho_dh = (seg.same_dh + rho[i] * dF) / left;
     const double om = 1.0 + h[i] / (dim * rho[i]) * drho_dh;
-    omega[i] = (om > 0.2 && std::isfinite(om)) ? om : 1.0;
+    const bool omega_ok = om > 0.2 && std::isfinite(om);
+    omega[i] = omega_ok ? om : 1.0;
+    omega_floored += omega_ok ? 0 : 1;
   }
+  stats.interface_omega_floored = omega_floored;
 }
 
 template <class K, int Dim>
@@ -397,9 +403,9 @@ DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::Hydro
   while (!groups.empty()) {
     ++stats.passes;
     if (stats.passes > 1) search.update_support(cp.real(Field::smoothing_length), factor);
-    std::size_t max_it = 0, pairs = 0, clamped = 0;
+    std::size_t max_it = 0, pairs = 0, clamped = 0, omega_floored = 0;
     const auto ng = static_cast<std::int64_t>(groups.size());
-#pragma omp parallel reduction(max : max_it) reduction(+ : pairs, clamped)
+#pragma omp parallel reduction(max : max_it) reduction(+ : pairs, clamped, omega_floored)
     {
       Work w;
       InterfaceBuffer* ib =
@@ -452,13 +458,15 @@ DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::Hydro
             if (interface) w.mat[k] = w.gmat[kg];
             w.j[k] = w.cand_idx[kg];
           }
-          if (solver.solve(i, w, nc, search_radius, max_it, pairs, clamped, ib)) pending[i] = 0;
+          if (solver.solve(i, w, nc, search_radius, max_it, pairs, clamped, omega_floored, ib))
+            pending[i] = 0;
         }
       }
     }
     stats.max_iterations = std::max(stats.max_iterations, max_it);
     stats.pairs += pairs;
     stats.clamped += clamped;
+    stats.omega_floored += omega_floored;
     // Groups that still hold a particle whose h outgrew its search radius are walked again.
     std::vector<std::uint32_t> again;
     for (std::uint32_t g : groups) {
@@ -476,11 +484,10 @@ DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::Hydro
       const tree::Node& node = search.group(groups.front());
       std::uint32_t i = node.first;
       while (i < node.last && !pending[i]) ++i;
-      throw NumericalError("smoothing length of particle ID " +
-                           std::to_string(p.integer(Field::particle_id)[i]) +
-                           " did not converge in 30 neighbour searches (h = " +
-                           std::to_string(solver.h[i]) +
-                           " m; set [hydro] h_max to bound isolated particles)");
+      throw NumericalError(
+          "smoothing length of particle ID " + std::to_string(p.integer(Field::particle_id)[i]) +
+          " did not converge in 30 neighbour searches (h = " + std::to_string(solver.h[i]) +
+          " m; set [hydro] h_max to bound isolated particles)");
     }
   }
   if (interface)
@@ -493,8 +500,8 @@ DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::Hydro
 
 DensityStats compute_density(Particles& p, tree::NeighbourSearch& search,
                              const scene::HydroConfig& config, int dimension) {
-  for (Field f : {Field::density, Field::grad_h, Field::velocity_divergence,
-                  Field::velocity_curl, Field::neighbour_count})
+  for (Field f : {Field::density, Field::grad_h, Field::velocity_divergence, Field::velocity_curl,
+                  Field::neighbour_count})
     p.require(f);
   if (config.density_estimate == scene::DensityEstimate::interface && !p.has(Field::material_id))
     throw InputError("[hydro] density_estimate = \"interface\"",

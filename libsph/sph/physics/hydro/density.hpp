@@ -18,11 +18,15 @@ struct DensityStats {
   std::size_t max_iterations = 0;  ///< most Newton iterations of any particle
   std::size_t pairs = 0;           ///< kernel evaluations at convergence (interactions)
   std::size_t clamped = 0;         ///< particles held at h_min or h_max
+  /// Particles whose Omega fell outside (0.2, inf) and was replaced by 1: their force is then
+  /// not the exact gradient of the density sum, so energy is not conserved exactly.
+  std::size_t omega_floored = 0;
   // density_estimate = "interface" (interface.hpp):
-  std::size_t interface_particles = 0;  ///< with a neighbour of another material
-  std::size_t interface_sweeps = 0;     ///< Jacobi sweeps done
-  double interface_change = 0;          ///< largest relative change in the last sweep
-  std::size_t interface_floored = 0;    ///< particles whose 1 - F_i was floored
+  std::size_t interface_particles = 0;      ///< with a neighbour of another material
+  std::size_t interface_sweeps = 0;         ///< Jacobi sweeps done
+  double interface_change = 0;              ///< largest relative change in the last sweep
+  std::size_t interface_floored = 0;        ///< particles whose 1 - F_i was floored
+  std::size_t interface_omega_floored = 0;  ///< their Omega replaced by 1 (as omega_floored)
 };
 
 /// Computes density, smoothing_length, grad_h, velocity_divergence, velocity_curl and
