@@ -501,6 +501,76 @@ TEST_P(HydroLoopsTwin, AccelerationEnergyRateSignalVelocityEqualAllPairsSums) {
   }
 }
 
+// Individual time steps solve only the active particles (issue 20): an active particle's
+// density, h, Omega, div v, curl v and neighbour count, and its acceleration, du/dt and signal
+// velocity, must be bit for bit those of the pass over all particles (each sums its own
+// neighbours in candidate order, whoever else is solved), and an inactive particle's fields
+// must not be touched. The interface estimate's density couples neighbours through its
+// sweeps (an inactive neighbour keeps its density), so there only the forces are compared.
+TEST_P(HydroLoopsTwin, ActiveSubsetEqualsThePassOverAllBitForBit) {
+  std::vector<std::uint8_t> active(p.size());
+  std::mt19937_64 rng(GetParam().seed + 100);
+  for (auto& a : active) a = (rng() % 3 == 0) ? 1 : 0;
+  std::size_t n_active = 0;
+  for (auto a : active) n_active += a;
+  ASSERT_GT(n_active, p.size() / 5);
+  ASSERT_LT(n_active, p.size() / 2);
+  constexpr double sentinel = -12345.0;
+  const auto fill = [](Particles& q, Field f, double value) {
+    for (int c = 0; c < sph::component_count(sph::info(f).kind); ++c)
+      for (double& x : q.component(f, c)) x = value;
+  };
+
+  Particles all = p;
+  sph::tree::NeighbourSearch ns_all(boundary);
+  sph::physics::compute_density(all, ns_all, hydro, 3);
+  if (!GetParam().interface) {
+    Particles some = p;
+    for (Field f :
+         {Field::density, Field::grad_h, Field::velocity_divergence, Field::velocity_curl})
+      fill(some, f, sentinel);
+    for (auto& k : some.integer(Field::neighbour_count)) k = -7;
+    sph::tree::NeighbourSearch ns(boundary);
+    sph::physics::compute_density(some, ns, hydro, 3, active);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      for (Field f : {Field::smoothing_length, Field::density, Field::grad_h,
+                      Field::velocity_divergence, Field::velocity_curl}) {
+        const double expected =
+            active[i] ? all.real(f)[i] : (f == Field::smoothing_length ? p.real(f)[i] : sentinel);
+        ASSERT_EQ(some.real(f)[i], expected) << sph::info(f).name << " of particle " << i
+                                             << (active[i] ? " (active)" : " (inactive)");
+      }
+      ASSERT_EQ(some.integer(Field::neighbour_count)[i],
+                active[i] ? all.integer(Field::neighbour_count)[i] : -7)
+          << i;
+    }
+  }
+
+  sph::test::set_ideal_gas(all);
+  sph::scene::ArtificialViscosityConfig av;     // alpha 1, beta 2, Balsara on
+  sph::scene::ArtificialConductivityConfig ac;  // alpha_u 1
+  sph::physics::ForceConfig fc;
+  fc.hydro = &hydro;
+  fc.viscosity = &av;
+  fc.conductivity = &ac;
+  Particles some = all;
+  sph::physics::compute_hydro_forces(all, ns_all, fc);
+  for (Field f : {Field::acceleration, Field::internal_energy_rate, Field::signal_velocity})
+    fill(some, f, sentinel);
+  sph::tree::NeighbourSearch ns(boundary);
+  ns.build(std::as_const(some).vec(Field::position),
+           std::as_const(some).real(Field::smoothing_length),
+           sph::test::OwnWendlandC2::gamma() * 1.1);
+  fc.active = active;
+  sph::physics::compute_hydro_forces(some, ns, fc);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (Field f : {Field::acceleration, Field::internal_energy_rate, Field::signal_velocity})
+      for (int c = 0; c < sph::component_count(sph::info(f).kind); ++c)
+        ASSERT_EQ(some.component(f, c)[i], active[i] ? all.component(f, c)[i] : sentinel)
+            << sph::info(f).name << "[" << c << "] of particle " << i
+            << (active[i] ? " (active)" : " (inactive)");
+}
+
 INSTANTIATE_TEST_SUITE_P(OpenAndPeriodic, HydroLoopsTwin,
                          ::testing::Values(Case{false, false, 400, 1.487, 21},
                                            Case{true, false, 500, 1.2, 22},

@@ -418,7 +418,15 @@ struct Inputs {
   std::span<const double> Hw, zo;   // grad-h: density kernel supports; zeta/Omega (filled here)
   std::span<const double> reach;    // max(H, Hw): what the tree's separation must clear
   const GradHTerms* gh;
-  tree::Octree* shared_tree;  // the step's tree over x, or null: build one here
+  tree::Octree* shared_tree;             // the step's tree over x, or null: build one here
+  std::span<const std::uint8_t> active;  // sinks to sum for (empty: all)
+  bool is_active(std::uint32_t i) const { return active.empty() || active[i] != 0; }
+  bool any_active(const tree::Node& g) const {
+    if (active.empty()) return true;
+    for (std::uint32_t i = g.first; i < g.last; ++i)
+      if (active[i]) return true;
+    return false;
+  }
   Sinks sinks() const {
     return Sinks{x.x.data(), x.y.data(),   x.z.data(), mass.data(),
                  H.data(),   reach.data(), Hw.data(),  zo.data()};
@@ -451,6 +459,7 @@ GravityResult direct(const Inputs& in, std::span<double> zo_out, double G, Vec3S
 #pragma omp parallel for schedule(dynamic, 64) reduction(+ : energy)
   for (std::int64_t ii = 0; ii < sn; ++ii) {
     const auto i = static_cast<std::uint32_t>(ii);
+    if (!in.is_active(i)) continue;
     double ax = 0, ay = 0, az = 0, phi = 0;
     sum_near<S, P, C>(p, i, x.x.data(), x.y.data(), x.z.data(), in.mass.data(), in.H.data(),
                       in.Hw.data(), in.zo.data(), ids.data(), n, ax, ay, az, phi);
@@ -590,6 +599,7 @@ GravityResult tree_gravity(const Inputs& in, std::span<double> zo_out, const Gra
 #pragma omp for schedule(dynamic, 4)
     for (std::int64_t gg = 0; gg < ng; ++gg) {
       const tree::Node& grp = groups[static_cast<std::size_t>(gg)];
+      if (!in.any_active(grp)) continue;
       double a_min = std::numeric_limits<double>::infinity();
       if (relative)
         for (std::uint32_t i = grp.first; i < grp.last; ++i)
@@ -637,7 +647,10 @@ GravityResult tree_gravity(const Inputs& in, std::span<double> zo_out, const Gra
           for (std::uint32_t c = nd.child + nd.nchild; c-- > nd.child;) stack.push_back(c);
         }
       }
+      std::uint64_t sinks = 0;
       for (std::uint32_t i = grp.first; i < grp.last; ++i) {
+        if (!in.is_active(i)) continue;
+        ++sinks;
         double ax = 0, ay = 0, az = 0, phi = 0;
         const std::size_t m_in = split_near(p, i, src, near, ax, ay, az, phi);
         const Sources& in_ = near.inside;
@@ -654,9 +667,9 @@ GravityResult tree_gravity(const Inputs& in, std::span<double> zo_out, const Gra
         if (!pot.empty()) pot[i] = G * phi;
         energy += 0.5 * mass[i] * G * phi;
       }
-      n_near += static_cast<std::uint64_t>(grp.count()) * src.size();
-      n_far += static_cast<std::uint64_t>(grp.count()) * far.size();
-      n_multi += static_cast<std::uint64_t>(grp.count()) * mp.size();
+      n_near += sinks * src.size();
+      n_far += sinks * far.size();
+      n_multi += sinks * mp.size();
     }
   }
   res.seconds_walk = now() - t0;
@@ -710,8 +723,10 @@ GravityResult compute_gravity(ConstVec3Span position, std::span<const double> ma
                               std::span<const double> h, const GravityConfig& config,
                               Vec3Span acc_out, std::span<double> potential_out,
                               ConstVec3Span previous_acc, const GradHTerms& grad_h,
-                              tree::Octree* tree) {
+                              tree::Octree* tree, std::span<const std::uint8_t> active) {
   const std::size_t n = position.x.size();
+  if (!active.empty() && active.size() != n)
+    throw std::invalid_argument("gravity: the active mask must have one entry per particle");
   check_sizes(n, mass, h, config, acc_out, potential_out, previous_acc, grad_h);
   if (tree && (tree->particle_count() != n || tree->leaf_size() != config.leaf_size))
     throw std::logic_error("gravity: the shared tree does not match the particles (" +
@@ -735,8 +750,8 @@ GravityResult compute_gravity(ConstVec3Span position, std::span<const double> ma
     }
   }
   Inputs in{
-      position, mass, Hs, Hw, zo, gh ? std::span<const double>(reach) : Hs, gh ? &grad_h : nullptr,
-      tree};
+      position, mass,  Hs, Hw, zo, gh ? std::span<const double>(reach) : Hs, gh ? &grad_h : nullptr,
+      tree,     active};
   if (config.softening == SofteningKind::cubic_spline)
     return dispatch_pair<SofteningKind::cubic_spline>(in, zo, config, acc_out, potential_out,
                                                       previous_acc);

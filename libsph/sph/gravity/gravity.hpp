@@ -128,11 +128,17 @@ struct GravityResult {
 /// h, Omega and rho of the density loop (InputError otherwise). `tree` (optional): the step's
 /// octree, built over `position` with config.leaf_size; the tree mode then refreshes its
 /// radii instead of building one (the same nodes, so the same result bit for bit).
+/// `active` (one entry per particle; empty: all): only the particles marked non-zero are
+/// sinks (all stay sources, and the grad-h zeta is found for all); the others' acceleration
+/// and potential are left untouched and potential_energy sums the active ones only. An
+/// active particle's result is bit for bit that of a call for all: the base of individual
+/// time steps.
 GravityResult compute_gravity(ConstVec3Span position, std::span<const double> mass,
                               std::span<const double> h, const GravityConfig& config,
                               Vec3Span acc_out, std::span<double> potential_out,
                               ConstVec3Span previous_acc = {}, const GradHTerms& grad_h = {},
-                              tree::Octree* tree = nullptr);
+                              tree::Octree* tree = nullptr,
+                              std::span<const std::uint8_t> active = {});
 
 /// Plummer-equivalent softening length of particle i's softening (same central potential
 /// -G m / epsilon): epsilon = H/3 for Wendland C2, H/2.8 for the cubic spline (central

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
@@ -366,7 +367,8 @@ void interface_sweeps(std::span<double> rho, std::span<double> omega, std::span<
 }
 
 template <class K, int Dim>
-DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::HydroConfig& cfg) {
+DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::HydroConfig& cfg,
+                 std::span<const std::uint8_t> active) {
   const std::size_t n = p.size();
   const Particles& cp = p;
   const bool interface = cfg.density_estimate == scene::DensityEstimate::interface;
@@ -391,11 +393,20 @@ DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::Hydro
     scratch.warm.assign(rho_in.begin(), rho_in.end());
   }
   DensityStats stats;
+  // Only the active particles are solved (all without a mask); a group is walked only if it
+  // holds one.
   std::vector<std::uint8_t> pending(n, 1);
+  if (!active.empty()) pending.assign(active.begin(), active.end());
   const double factor = cfg.fixed_h ? K::gamma : K::gamma * search_margin;
   search.build(solver.x, cp.real(Field::smoothing_length), factor);
-  std::vector<std::uint32_t> groups(search.group_count());
-  for (std::size_t g = 0; g < groups.size(); ++g) groups[g] = static_cast<std::uint32_t>(g);
+  std::vector<std::uint32_t> groups;
+  groups.reserve(search.group_count());
+  for (std::size_t g = 0; g < search.group_count(); ++g) {
+    const tree::Node& node = search.group(g);
+    bool any = active.empty();
+    for (std::uint32_t i = node.first; i < node.last && !any; ++i) any = pending[i] != 0;
+    if (any) groups.push_back(static_cast<std::uint32_t>(g));
+  }
   const tree::Boundary& b = solver.boundary;
   const bool px = b.periodic[0], py = b.periodic[1], pz = b.periodic[2];
   const double Lx = b.length[0], Ly = b.length[1], Lz = b.length[2];
@@ -499,7 +510,11 @@ DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::Hydro
 }  // namespace
 
 DensityStats compute_density(Particles& p, tree::NeighbourSearch& search,
-                             const scene::HydroConfig& config, int dimension) {
+                             const scene::HydroConfig& config, int dimension,
+                             std::span<const std::uint8_t> active) {
+  if (!active.empty() && active.size() != p.size())
+    throw std::invalid_argument(
+        "compute_density: the active mask must have one entry per particle");
   for (Field f : {Field::density, Field::grad_h, Field::velocity_divergence, Field::velocity_curl,
                   Field::neighbour_count})
     p.require(f);
@@ -508,7 +523,7 @@ DensityStats compute_density(Particles& p, tree::NeighbourSearch& search,
                      "needs the particles' material IDs");
   return kernels::with_kernel(config.kernel, dimension, [&](auto kernel) {
     using K = decltype(kernel);
-    return run<K, K::dim>(p, search, config);
+    return run<K, K::dim>(p, search, config, active);
   });
 }
 

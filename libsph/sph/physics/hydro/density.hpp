@@ -6,6 +6,8 @@
 //   Omega_i = 1 + h_i/(d rho_i) sum_j m_j dW_ij/dh      (Price 2012, eq. 47, d = dimension)
 // and the velocity divergence and curl that the Balsara switch needs.
 #include <cstddef>
+#include <cstdint>
+#include <span>
 
 #include "sph/core/particles.hpp"
 #include "sph/scene/scene.hpp"
@@ -35,7 +37,13 @@ struct DensityStats {
 /// With config.density_estimate = interface, `p` needs material IDs too, and the density of
 /// particles near another material is the interface estimate (interface.hpp); h, grad_h and
 /// the velocity derivatives are those of the standard estimate either way.
+/// `active` (one entry per particle; empty: all): only the particles marked non-zero are
+/// solved, their neighbours as they are (positions, masses; h for the search); the fields of
+/// the others are left untouched. An active particle's results are bit for bit those of a
+/// solve of all (each sums its own neighbours in candidate order): the base of individual
+/// time steps.
 DensityStats compute_density(Particles& p, tree::NeighbourSearch& search,
-                             const scene::HydroConfig& config, int dimension);
+                             const scene::HydroConfig& config, int dimension,
+                             std::span<const std::uint8_t> active = {});
 
 }  // namespace sph::physics

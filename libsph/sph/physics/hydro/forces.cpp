@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
@@ -54,6 +55,10 @@ ForceStats run(Particles& p, tree::NeighbourSearch& search, const ForceConfig& c
   auto du = p.real(Field::internal_energy_rate);
   auto vsig = p.real(Field::signal_velocity);
   const tree::Boundary& boundary = search.boundary();
+  const std::span<const std::uint8_t> active = cfg.active;
+  if (!active.empty() && active.size() != n)
+    throw std::invalid_argument(
+        "compute_hydro_forces: the active mask must have one entry per particle");
 
   // Per-particle factors, once: P/(Omega rho^2) and the Balsara switch.
   std::vector<double> p_term(n), balsara(n, 1.0);
@@ -102,6 +107,12 @@ ForceStats run(Particles& p, tree::NeighbourSearch& search, const ForceConfig& c
     const auto ng = static_cast<std::int64_t>(search.group_count());
 #pragma omp for schedule(dynamic, 8)
     for (std::int64_t g = 0; g < ng; ++g) {
+      const tree::Node& grp = search.group(static_cast<std::size_t>(g));
+      if (!active.empty()) {
+        bool any = false;
+        for (std::uint32_t i = grp.first; i < grp.last && !any; ++i) any = active[i] != 0;
+        if (!any) continue;
+      }
       search.candidates(static_cast<std::size_t>(g), tree::NeighbourMode::symmetric, cand, stack);
       const std::size_t nc = cand.size();
       if (tr2.size() < nc) {
@@ -143,9 +154,9 @@ ForceStats run(Particles& p, tree::NeighbourSearch& search, const ForceConfig& c
           grinv[k] = rho_inv[j];
         }
       }
-      const tree::Node& grp = search.group(static_cast<std::size_t>(g));
       std::size_t local_pairs = 0;
       for (std::uint32_t i = grp.first; i < grp.last; ++i) {
+        if (!active.empty() && !active[i]) continue;
         const double xi = x.x[i], yi = x.y[i], zi = x.z[i];
         const double Hi = K::gamma * h[i], Hi2 = Hi * Hi;
         // Pass 1: r^2 and the pair support max(H_i, H_j)^2 for every candidate.

@@ -10,6 +10,9 @@
 // P_j/(Omega_j rho_i rho_j) in place of the rho^-2 factors (interface.hpp), in the force and in
 // du/dt alike. Each i sums over its own candidates
 // (no write to j), so threads never race and the result does not depend on thread count.
+#include <cstdint>
+#include <span>
+
 #include "sph/core/particles.hpp"
 #include "sph/scene/scene.hpp"
 #include "sph/tree/neighbour_search.hpp"
@@ -18,9 +21,13 @@ namespace sph::physics {
 
 struct ForceConfig {
   const scene::HydroConfig* hydro = nullptr;
-  const scene::ArtificialViscosityConfig* viscosity = nullptr;      ///< null: none
+  const scene::ArtificialViscosityConfig* viscosity = nullptr;        ///< null: none
   const scene::ArtificialConductivityConfig* conductivity = nullptr;  ///< null: none
   int dimension = 3;
+  /// One entry per particle (empty: all): only the particles marked non-zero get their rates;
+  /// the others' are left untouched. An active particle's rates are bit for bit those of a
+  /// pass over all (each sums its own neighbours): the base of individual time steps.
+  std::span<const std::uint8_t> active;
 };
 
 struct ForceStats {
