@@ -17,10 +17,12 @@
 #include "sph/tree/compact.hpp"
 #include "sph/tree/octree.hpp"
 
-// gcc vectorises the pair loops below under `omp simd`; clang 14 cannot (selects between
-// polynomial branches) and warns that it did not, so it gets no pragma.
+// gcc vectorises the pair loops below under `omp simd`. clang 14 vectorises the plain
+// Newtonian and multipole sums (SPH_GRAVITY_SIMD: without the pragma it may not reorder their
+// reductions, and the walk ran 3x slower than gcc's), but not the softened ones (they select
+// between polynomial branches; it warns that it did not), so those get no pragma with clang.
 #if defined(__clang__)
-#define SPH_GRAVITY_SIMD
+#define SPH_GRAVITY_SIMD _Pragma("omp simd reduction(+ : bx, by, bz, bp)")
 #define SPH_GRAVITY_SIMD_NEAR
 #define SPH_GRAVITY_SIMD_SUM
 #define SPH_GRAVITY_SIMD_PLAIN
