@@ -23,12 +23,15 @@ constexpr double search_margin = 1.1;
 constexpr int max_newton_iterations = 50;
 
 // gcc vectorises the candidate loops below under `omp simd` (the kernels' polynomial branches
-// become masked selects); clang 14 cannot and warns, so it gets no pragma (as in gravity/).
+// become masked selects); clang 14 cannot and warns, so the kernel sums get no pragma with it
+// (as in gravity/). The loops without kernel branches (separations, counts) it vectorises:
+// SPH_DENSITY_SIMD_PLAIN keeps the pragma for both compilers.
 #if defined(__clang__)
 #define SPH_DENSITY_SIMD(...)
 #else
 #define SPH_DENSITY_SIMD(...) _Pragma(#__VA_ARGS__)
 #endif
+#define SPH_DENSITY_SIMD_PLAIN(...) _Pragma(#__VA_ARGS__)
 
 // Per-thread work arrays. A group's candidates are gathered once into contiguous arrays
 // (structure of arrays, SWIFT/SPH-EXA style) so that the per-particle distance loop streams
@@ -184,7 +187,7 @@ struct DensitySolver {
     const std::int64_t* wmat = ib ? w.mat.data() : nullptr;
     std::int64_t foreign = 0;
     if (ib) {
-      SPH_DENSITY_SIMD(omp simd reduction(+ : foreign))
+      SPH_DENSITY_SIMD_PLAIN(omp simd reduction(+ : foreign))
       for (std::size_t k = 0; k < nc; ++k) foreign += (wr[k] < H && wmat[k] != mati) ? 1 : 0;
     }
     double same = 0, same_g = 0;
@@ -445,7 +448,7 @@ DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::Hydro
           // Separations (minimum image, as Boundary::min_image) to every group candidate.
           double* tr2 = w.tr2.data();
           const double *gx = w.gx.data(), *gy = w.gy.data(), *gz = w.gz.data();
-          SPH_DENSITY_SIMD(omp simd)
+          SPH_DENSITY_SIMD_PLAIN(omp simd)
           for (std::size_t k = 0; k < nc_all; ++k) {
             double dx = xi - gx[k], dy = yi - gy[k], dz = zi - gz[k];
             dx = tree::wrap_separation(dx, px, Lx);

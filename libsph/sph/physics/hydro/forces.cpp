@@ -20,6 +20,8 @@
 #else
 #define SPH_FORCE_SIMD(...) _Pragma(#__VA_ARGS__)
 #endif
+// The first pass (separations and pair supports, no kernel) clang vectorises too.
+#define SPH_FORCE_SIMD_PLAIN(...) _Pragma(#__VA_ARGS__)
 
 namespace sph::physics {
 namespace {
@@ -160,7 +162,7 @@ ForceStats run(Particles& p, tree::NeighbourSearch& search, const ForceConfig& c
         const double xi = x.x[i], yi = x.y[i], zi = x.z[i];
         const double Hi = K::gamma * h[i], Hi2 = Hi * Hi;
         // Pass 1: r^2 and the pair support max(H_i, H_j)^2 for every candidate.
-        SPH_FORCE_SIMD(omp simd)
+        SPH_FORCE_SIMD_PLAIN(omp simd)
         for (std::size_t k = 0; k < nc; ++k) {
           double dx = xi - gx[k], dy = yi - gy[k], dz = zi - gz[k];
           dx = tree::wrap_separation(dx, px, Lx);
