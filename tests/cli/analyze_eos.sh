@@ -36,4 +36,17 @@ set +e
 "$ANALYZE" eos forsterite --rho 1:2:2 --u 0:1:2 >/dev/null 2>&1; rc=$?
 set -e
 [ $rc -eq 1 ] || { echo "table material without --table: exit $rc"; exit 1; }
+# u below the material's floor is refused (ideal gas: 0); Tillotson takes u < 0 above
+# -E0 eta^2/2 (granite E0 = 1.6e7 J/kg: -8e6 at rho0).
+set +e
+err=$("$ANALYZE" eos ideal_gas --rho 1:1:1 --u -5:1:2 2>&1 >/dev/null); rc=$?
+set -e
+[ "$rc" -eq 1 ] && echo "$err" | grep -q "below the floor of ideal_gas" \
+  || { echo "negative u for an ideal gas accepted: rc $rc, '$err'" >&2; exit 1; }
+"$ANALYZE" eos granite --rho 2680:2680:1 --u -1e6:0:2 | tail -n +2 | wc -l | grep -qx 2
+set +e
+err=$("$ANALYZE" eos granite --rho 2680:2680:1 --u -9e6:0:2 2>&1 >/dev/null); rc=$?
+set -e
+[ "$rc" -eq 1 ] && echo "$err" | grep -q "below the floor of granite there (-8e+06 J/kg" \
+  || { echo "u below Tillotson's floor accepted: rc $rc, '$err'" >&2; exit 1; }
 echo "analyze eos: ok"
