@@ -109,6 +109,13 @@ TEST(Scene, BadValuesAreNamed) {
             std::string::npos);
   EXPECT_NE(error_of("[run]\nt_end = 1\n[artificial_viscosity]\n").find("needs [hydro]"),
             std::string::npos);
+  // h bounds that no h can meet (issue 25, item 9).
+  EXPECT_NE(error_of("[run]\nt_end = 1\n[hydro]\nh_min = 5.0\nh_max = 2.0\n")
+                .find("[hydro] h_min (5.0 m) is above h_max (2.0 m)"),
+            std::string::npos);
+  EXPECT_NE(error_of("[run]\nt_end = 1\n[hydro]\nh_min = -1.0\n")
+                .find("[hydro] h_min must not be negative (got -1.0)"),
+            std::string::npos);
   const std::string syntax = error_of("[run\nt_end = 1\n");
   EXPECT_NE(syntax.find("not valid TOML"), std::string::npos);
   EXPECT_EQ(syntax.find('\n'), std::string::npos);  // one line

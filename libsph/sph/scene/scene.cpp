@@ -405,6 +405,9 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
     throw InputError(name, "[artificial_viscosity] needs [hydro]");
   if (s.artificial_conductivity && !s.hydro)
     throw InputError(name, "[artificial_conductivity] needs [hydro]");
+  if (s.hydro && s.hydro->h_min > s.hydro->h_max)
+    throw InputError(name, "[hydro] h_min (" + float_text(s.hydro->h_min) + " m) is above h_max (" +
+                               float_text(s.hydro->h_max) + " m)");
   if (s.run.track_peak_pressure && !s.hydro)
     throw InputError(name, "[run] track_peak_pressure needs [hydro] (pressures come from the EOS)");
   // Gravity (gravity/gravity.hpp) sums over the particles as they are, with open boundaries:
