@@ -2,7 +2,10 @@
 // initial conditions, hand them to libsph's integrator.
 #include <omp.h>
 
+#include <cmath>
+#include <cstdio>
 #include <iostream>
+#include <string>
 
 #include "sph/app/program.hpp"
 #include "sph/core/error.hpp"
@@ -54,6 +57,20 @@ int main(int argc, char** argv) {
     if (!scene.hydro) ro.required = {sph::Field::position, sph::Field::velocity, sph::Field::mass};
     ro.check = sph::eos::check_material_ids;
     sph::io::Snapshot initial = sph::io::read_snapshot(scene.run.ic, ro);
+    // Nothing to run is an input error, not "0 steps" and success (issue 25, item 9).
+    if (initial.particles.size() == 0) throw sph::InputError(scene.run.ic, "holds no particles");
+    const double t0 = initial.header.time;
+    auto seconds = [](double x) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.9g", x);
+      return std::string(b);
+    };
+    if (!std::isfinite(t0))
+      throw sph::InputError(scene.run.ic, "/Header Time is not finite (" + seconds(t0) + ")");
+    if (t0 >= scene.run.t_end)
+      throw sph::InputError(scene.run.ic,
+                            "/Header Time " + seconds(t0) + " s is not before [run] t_end = " +
+                                seconds(scene.run.t_end) + " s: nothing to run (raise t_end)");
     sph::integrator::run_scene(scene, std::move(initial), options);
   });
 }

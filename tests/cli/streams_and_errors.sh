@@ -69,7 +69,9 @@ for name, edit in [("nan.h5", lambda f: f["PartType0/InternalEnergies"].__setite
                    ("dup.h5", lambda f: f["PartType0/ParticleIDs"].__setitem__(5, 1)),
                    ("mat.h5", lambda f: f["PartType0/MaterialIDs"].__setitem__(2, 777)),
                    ("mass.h5", lambda f: f["PartType0/Masses"].__setitem__(0, -1.0)),
-                   ("noh.h5", lambda f: [f["PartType0"].__delitem__(k) for k in ("SmoothingLengths", "SmoothingLength")])]:
+                   ("noh.h5", lambda f: [f["PartType0"].__delitem__(k) for k in ("SmoothingLengths", "SmoothingLength")]),
+                   ("late.h5", lambda f: f["Header"].attrs.__setitem__("Time", [0.02])),
+                   ("nantime.h5", lambda f: f["Header"].attrs.__setitem__("Time", [np.nan]))]:
     shutil.copy("file.h5", name)
     with h5py.File(name, "r+") as f:
         edit(f)
@@ -79,7 +81,10 @@ expect_error 1 "dup.h5: /PartType0/ParticleIDs: duplicate ID 1" "$SPHRUN" scene.
 expect_error 1 "mat.h5: /PartType0/MaterialIDs entry 2: unknown material ID 777" "$SPHRUN" scene.toml --ic mat.h5 --out bad5
 expect_error 1 "mass.h5: /PartType0/Masses entry 0 is not positive" "$SPHRUN" scene.toml --ic mass.h5 --out bad6
 expect_error 1 "required dataset /PartType0/SmoothingLengths" "$SPHRUN" scene.toml --ic noh.h5 --out bad7
-for d in bad1 bad2 bad3 bad4 bad5 bad6 bad7; do
+# Nothing to run is an error, not "0 steps" and success (issue 25, item 9).
+expect_error 1 "late.h5: /Header Time 0.02 s is not before [run] t_end = 0.01 s" "$SPHRUN" scene.toml --ic late.h5 --out bad8
+expect_error 1 "nantime.h5: /Header Time is not finite" "$SPHRUN" scene.toml --ic nantime.h5 --out bad9
+for d in bad1 bad2 bad3 bad4 bad5 bad6 bad7 bad8 bad9; do
   [ ! -e "$d/snapshot_0000.h5" ] || fail "$d: a snapshot was written for bad input"
 done
 expect_error 1 "output folder '/nonexistent-dir' does not exist" "$ICGEN" sod --dimension 1 --particles 100 -o /nonexistent-dir/x.h5
