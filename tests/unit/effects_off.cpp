@@ -24,8 +24,8 @@
 #include "sph/integrator/simulation.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/scene/scene.hpp"
-#include "support/temp_dir.hpp"
 #include "support/diagnostics_columns.hpp"
+#include "support/temp_dir.hpp"
 
 namespace {
 
@@ -106,7 +106,8 @@ TEST(EffectsOff, PotentialWrittenOnlyWhenAsked) {
   }
   {
     test::TempDir dir;
-    const RunOutput r = run(std::string(kHydro) + gravity + "write_potential = true\n", cloud(300), dir);
+    const RunOutput r =
+        run(std::string(kHydro) + gravity + "write_potential = true\n", cloud(300), dir);
     ASSERT_GE(r.snapshots.size(), 2u);
     EXPECT_NE(r.snapshots.front().find("snapshot_0000.h5"), std::string::npos);
     for (std::size_t k = 0; k < r.snapshots.size(); ++k) {
@@ -144,6 +145,12 @@ TEST(EffectsOff, PureNbodyHasNoHydroFields) {
                 ic.particles.integer(f).begin());
     }
   }
+  // An IC's derived fields that no effect of this scene updates must not be written again as
+  // current (issue 25, item 11): a Density and a Temperature given here are dropped.
+  for (Field stale : {Field::density, Field::temperature}) {
+    ic.particles.require(stale);
+    for (double& x : ic.particles.real(stale)) x = 123.0;
+  }
   test::TempDir dir;
   const RunOutput r = run(R"([run]
 t_end = 0.01
@@ -155,14 +162,14 @@ softening = 0.01
 gravitational_constant = 1.0
 write_potential = true
 )",
-                    std::move(ic), dir);
+                          std::move(ic), dir);
   ASSERT_GE(r.snapshots.size(), 2u);
   for (const auto& f : r.snapshots) {
     io::ReadOptions ro;
     ro.required = {Field::position, Field::velocity, Field::mass, Field::particle_id};
     const io::Snapshot s = io::read_snapshot(f, ro);
     for (Field absent : {Field::density, Field::pressure, Field::sound_speed,
-                         Field::internal_energy, Field::smoothing_length})
+                         Field::internal_energy, Field::smoothing_length, Field::temperature})
       EXPECT_FALSE(s.particles.has(absent)) << f << ": " << info(absent).swift_name;
     EXPECT_TRUE(s.particles.has(Field::potential)) << f;
   }

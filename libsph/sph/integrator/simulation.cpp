@@ -52,6 +52,15 @@ class Simulation {
       for (int c = 0; c < 3; ++c) header_.box_size[c] = scene_.box->periodic[c];
     header_.dimension = scene_.run.dimension;
     drop_stale_peak_pressure();
+    if (options_.progress && !recipe_.dropped_fields().empty()) {
+      std::string names;
+      for (Field f : recipe_.dropped_fields())
+        names += (names.empty() ? "" : ", ") + std::string(info(f).swift_name);
+      std::fprintf(stderr,
+                   "%s: note: the initial conditions' %s are dropped (no effect of this scene "
+                   "updates them)\n",
+                   options_.program.c_str(), names.c_str());
+    }
   }
 
   void restore_run_state(const Parameters& params) {

@@ -67,6 +67,29 @@ StepRecipe::StepRecipe(const scene::Scene& scene, Particles& p)
     self_gravity_.emplace(*scene_.self_gravity, scene_.hydro, scene_.run.dimension, p, scene_.path);
   }
   search_.share_tree(&tree_);
+  drop_stale_fields(p);
+}
+
+// A derived or diagnostic field that the initial conditions carry but no stage of this scene
+// updates (an IC's Densities in an N-body scene, its Temperatures anywhere) would be written
+// again in every snapshot as if it were this run's: dropped (issue 25, item 11). Kept: the
+// smoothing length (the input of kernel softening without [hydro]) and the peak pressure
+// (the run loop decides on it, [run] track_peak_pressure).
+void StepRecipe::drop_stale_fields(Particles& p) {
+  std::vector<Field> kept(base_fields.begin(), base_fields.end());
+  if (scene_.hydro)
+    kept.insert(kept.end(), physics::hydro_fields.begin(), physics::hydro_fields.end());
+  if (scene_.self_gravity)
+    kept.insert(kept.end(), physics::gravity_fields.begin(), physics::gravity_fields.end());
+  kept.push_back(Field::smoothing_length);
+  kept.push_back(Field::peak_pressure);
+  for (Field f : p.fields()) {
+    const FieldRole role = info(f).role;
+    if (role != FieldRole::derived && role != FieldRole::diagnostic) continue;
+    if (std::find(kept.begin(), kept.end(), f) != kept.end()) continue;
+    p.release(f);
+    dropped_.push_back(f);
+  }
 }
 
 std::vector<Field> StepRecipe::evolved() const {

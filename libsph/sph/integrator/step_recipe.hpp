@@ -49,6 +49,9 @@ class StepRecipe {
   std::vector<Field> evolved() const;
   const tree::Boundary& boundary() const { return boundary_; }
   const eos::Materials& materials() const { return materials_; }
+  /// The initial conditions' fields that no stage of this scene keeps current, dropped at
+  /// set-up so that snapshots never repeat them as this run's.
+  const std::vector<Field>& dropped_fields() const { return dropped_; }
   /// Gravity's own split of its time and its interactions, over the run.
   const GravityTotals& gravity_totals() const { return gravity_totals_; }
   /// The density stage's safeguards over the run, in particle-steps: Omega replaced by 1
@@ -62,6 +65,7 @@ class StepRecipe {
   void restore_gravity_time_step(double dt);
 
  private:
+  void drop_stale_fields(Particles& p);
   void sort_and_build_tree(Particles& p, bool keep_previous_acceleration, PhaseTimer& timer);
   void density(Particles& p, long step, double time);
   void forces(Particles& p);
@@ -79,6 +83,7 @@ class StepRecipe {
   std::vector<double> prev_x_, prev_y_, prev_z_;  // last step's acceleration (relative criterion)
   GravityTotals gravity_totals_;
   DensityFloors density_floors_;
+  std::vector<Field> dropped_;
 };
 
 }  // namespace sph::integrator
