@@ -59,6 +59,13 @@ int main(int argc, char** argv) {
     sph::io::Snapshot initial = sph::io::read_snapshot(scene.run.ic, ro);
     // Nothing to run is an input error, not "0 steps" and success (issue 25, item 9).
     if (initial.particles.size() == 0) throw sph::InputError(scene.run.ic, "holds no particles");
+    // Without MaterialIDs every particle would silently be the ideal gas of ID 0 (issue 25,
+    // item 7): only when the scene says so.
+    if (scene.hydro && !initial.particles.has(sph::Field::material_id) &&
+        scene.materials.count(0) == 0)
+      throw sph::InputError(scene.run.ic,
+                            "/PartType0/MaterialIDs is missing: add it, or give [materials.0] in "
+                            "the scene to run every particle as that ideal gas");
     const double t0 = initial.header.time;
     auto seconds = [](double x) {
       char b[32];

@@ -71,7 +71,8 @@ for name, edit in [("nan.h5", lambda f: f["PartType0/InternalEnergies"].__setite
                    ("mass.h5", lambda f: f["PartType0/Masses"].__setitem__(0, -1.0)),
                    ("noh.h5", lambda f: [f["PartType0"].__delitem__(k) for k in ("SmoothingLengths", "SmoothingLength")]),
                    ("late.h5", lambda f: f["Header"].attrs.__setitem__("Time", [0.02])),
-                   ("nantime.h5", lambda f: f["Header"].attrs.__setitem__("Time", [np.nan]))]:
+                   ("nantime.h5", lambda f: f["Header"].attrs.__setitem__("Time", [np.nan])),
+                   ("nomat.h5", lambda f: f["PartType0"].__delitem__("MaterialIDs"))]:
     shutil.copy("file.h5", name)
     with h5py.File(name, "r+") as f:
         edit(f)
@@ -84,7 +85,13 @@ expect_error 1 "required dataset /PartType0/SmoothingLengths" "$SPHRUN" scene.to
 # Nothing to run is an error, not "0 steps" and success (issue 25, item 9).
 expect_error 1 "late.h5: /Header Time 0.02 s is not before [run] t_end = 0.01 s" "$SPHRUN" scene.toml --ic late.h5 --out bad8
 expect_error 1 "nantime.h5: /Header Time is not finite" "$SPHRUN" scene.toml --ic nantime.h5 --out bad9
-for d in bad1 bad2 bad3 bad4 bad5 bad6 bad7 bad8 bad9; do
+# An IC without MaterialIDs runs only if the scene defines the ideal gas it becomes
+# (issue 25, item 7): scene.toml has [materials.0], scene_nomat.toml not.
+grep -v -e '^\[materials.0\]' -e '^gamma = 1.4' scene.toml > scene_nomat.toml
+expect_error 1 "nomat.h5: /PartType0/MaterialIDs is missing" "$SPHRUN" scene_nomat.toml --ic nomat.h5 --out bad10
+"$SPHRUN" scene.toml --ic nomat.h5 --out good_gas --quiet 2>/dev/null \
+  || fail "an IC without MaterialIDs refused although the scene has [materials.0]"
+for d in bad1 bad2 bad3 bad4 bad5 bad6 bad7 bad8 bad9 bad10; do
   [ ! -e "$d/snapshot_0000.h5" ] || fail "$d: a snapshot was written for bad input"
 done
 expect_error 1 "output folder '/nonexistent-dir' does not exist" "$ICGEN" sod --dimension 1 --particles 100 -o /nonexistent-dir/x.h5
