@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "Output folder; overrides run.output_dir");
   app.add_option("--set", overrides, "Override a scene entry: section.key=value (repeatable)");
   app.add_option("--threads", threads, "OpenMP threads (default: all cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(sph::app::thread_count());
   app.add_option("--resume", resume, "Resume the run in DIR from its last checkpoint");
   app.add_flag("--quiet", quiet, "No progress or summary on standard error");
   return sph::app::run(app, argc, argv, [&] {

@@ -101,6 +101,11 @@ sed 's/^\[hydro\]$/[hydro]\netaa = 1/' scene.toml > scene2.toml
 expect_error 1 "[hydro] unknown key" "$SPHRUN" scene2.toml --ic file.h5
 expect_error 2 "" "$SPHRUN" --no-such-flag
 expect_error 2 "" "$ICGEN" sod --particles notanumber
+# Thread counts: 0 or far above the cores is refused with the range, not a crash in the OpenMP
+# runtime or a 300-digit bound (issue 25, items 5 and 12).
+expect_error 2 "--threads: must be a whole number from 1 to" "$SPHRUN" scene.toml --threads 0
+expect_error 2 "--threads: must be a whole number from 1 to" "$SPHRUN" scene.toml --threads 100000
+expect_error 2 "OMP_NUM_THREADS must be a whole number from 1 to" env OMP_NUM_THREADS=100000 "$ICGEN" sod --particles 10 -o t.h5
 
 # Ctrl-C during a long write leaves the existing result whole and no temporary behind.
 "$ICGEN" sod --dimension 1 --particles 100 -o keep.h5 2>/dev/null

@@ -1,13 +1,13 @@
 #include "sph/app/program.hpp"
 
 #include <H5Epublic.h>
-
 #include <unistd.h>
 
 #include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <new>
+#include <string>
 
 #include "sph/core/error.hpp"
 #include "sph/io/atomic_file.hpp"
@@ -21,6 +21,26 @@ void configure(CLI::App& app, const std::string& program, const std::string& des
   app.option_defaults()->always_capture_default();
 }
 
+int max_threads() {
+  const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  return 16 * static_cast<int>(cores > 0 ? cores : 1);
+}
+
+namespace {
+std::string thread_count_error(const std::string& text) {
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || v < 1 || v > max_threads())
+    return "must be a whole number from 1 to " + std::to_string(max_threads()) + " (16 per core" +
+           " of this machine's " + std::to_string(max_threads() / 16) + "), got " + text;
+  return {};
+}
+}  // namespace
+
+CLI::Validator thread_count() {
+  return CLI::Validator([](std::string& text) { return thread_count_error(text); }, "POSITIVE");
+}
+
 void warn(const std::string& program, const std::string& message) {
   std::cerr << program << ": warning: " << message << '\n';
 }
@@ -31,11 +51,11 @@ namespace {
 // threads than cores (another job, `ctest -j 2`, a pipe of two programs), a spinning thread
 // holds a core the thread it waits for needs: measured here, a 4096-particle Sedov run took
 // 5.2 s with spinning and 1.7 s with passive waiting on a loaded 2-core machine; on idle
-// cores passive waiting costs a wake-up per barrier. libgomp reads OMP_WAIT_POLICY when it is loaded, before main,
-// so the program sets it and executes itself again, once, unless the user chose a policy.
+// cores passive waiting costs a wake-up per barrier. libgomp reads OMP_WAIT_POLICY when it is
+// loaded, before main, so the program sets it and executes itself again, once, unless the user
+// chose a policy.
 void prefer_passive_waiting(char** argv) {
-  if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr)
-    return;
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
   setenv("OMP_WAIT_POLICY", "passive", 1);
   execv("/proc/self/exe", argv);  // returns only on failure: then run with the default policy
 }
@@ -50,6 +70,13 @@ int run(CLI::App& app, int argc, char** argv, const std::function<void()>& work)
   io::install_interrupt_cleanup();
   // Subcommand callbacks run inside parse(): their errors are caught here too.
   try {
+    if (const char* env = std::getenv("OMP_NUM_THREADS"); env != nullptr && *env != '\0') {
+      // A list ("4,2") sets nested levels; its first entry is the count that matters here.
+      std::string first(env);
+      first = first.substr(0, first.find(','));
+      const std::string why = thread_count_error(first);
+      if (!why.empty()) throw UsageError("OMP_NUM_THREADS " + why);
+    }
     app.parse(argc, argv);
     work();
     return exit_ok;

@@ -20,8 +20,15 @@ void configure(CLI::App& app, const std::string& program, const std::string& des
 /// on standard error and an exit code. Also installs the signal handlers that remove
 /// temporary output files on Ctrl-C (sph/io/atomic_file.hpp). Unless OMP_WAIT_POLICY or
 /// GOMP_SPINCOUNT is set, first executes the program again with OMP_WAIT_POLICY=passive
-/// (OpenMP threads sleep rather than spin at barriers: program.cpp says why).
+/// (OpenMP threads sleep rather than spin at barriers: program.cpp says why). An
+/// OMP_NUM_THREADS above max_threads() is an error naming it.
 int run(CLI::App& app, int argc, char** argv, const std::function<void()>& run);
+
+/// The most OpenMP threads a program accepts: 16 per core of this machine. Far more make the
+/// OpenMP runtime fail (100000 crashed it) and cannot make a run faster.
+int max_threads();
+/// A CLI11 check for a thread count in [1, max_threads()], shown as POSITIVE in --help.
+CLI::Validator thread_count();
 
 /// Print `PROGRAM: warning: message` on standard error.
 void warn(const std::string& program, const std::string& message);
