@@ -11,8 +11,8 @@
 #include "sph/app/subcommands.hpp"
 #include "sph/core/error.hpp"
 #include "sph/icgen/body.hpp"
-#include "sph/icgen/profile_check.hpp"
 #include "sph/icgen/profile.hpp"
+#include "sph/icgen/profile_check.hpp"
 #include "sph/icgen/profile_options.hpp"
 #include "sph/icgen/relax.hpp"
 #include "sph/io/snapshot.hpp"
@@ -40,8 +40,9 @@ struct BodyArgs {
 
 sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
   auto* cmd = parent.add_subcommand(
-      "body", "a layered body of equal-mass particles on stretched equal-area shells "
-              "(Kegerreis et al. 2019) following a hydrostatic profile (SWIFT snapshot)");
+      "body",
+      "a layered body of equal-mass particles on stretched equal-area shells "
+      "(Kegerreis et al. 2019) following a hydrostatic profile (SWIFT snapshot)");
   auto a = std::make_shared<BodyArgs>();
   sph::icgen::add_profile_options(*cmd, a->profile);
   cmd->add_option("--particles", a->particles, "number of particles (about: per-layer rounding)")
@@ -55,11 +56,11 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
   cmd->add_option("--relax-time", a->relax_options.relax_time,
                   "settling time in dynamical times sqrt(R^3/(G M)); 8: the slow global modes, "
                   "damped about critically, and the particle noise both decay by ~e^-8")
-      ->check(CLI::PositiveNumber);
+      ->check(sph::app::positive_number());
   cmd->add_option("--relax-damping", a->relax_options.damping_timescale,
                   "damping timescale in dynamical times (0.5: the fundamental modes about "
                   "critically damped)")
-      ->check(CLI::PositiveNumber);
+      ->check(sph::app::positive_number());
   cmd->add_flag("--quiet", a->quiet, "no progress lines while relaxing");
   cmd->add_option("-o,--output", a->output, "snapshot file, '-' = standard output")->required();
   cmd->callback([a] {
@@ -80,7 +81,8 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
     std::optional<sph::icgen::RelaxReport> relaxed;
     if (a->relax) {
       if (kernel != sph::kernels::KernelType::wendland_c2)
-        throw sph::InputError("--kernel", "--relax settles with wendland_c2 (got " + a->kernel + ")");
+        throw sph::InputError("--kernel",
+                              "--relax settles with wendland_c2 (got " + a->kernel + ")");
       a->relax_options.eta = a->eta;
       a->relax_options.progress = !a->quiet;
       relaxed = sph::icgen::relax_body(snap.particles, p, layout, a->relax_options);
@@ -126,8 +128,8 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
            {"relax:t_dyn", g(r.t_dyn)},
            {"relax:rms_speed_over_vesc", g(r.rms_over_vesc())},
            {"relax:rms_speed_over_sound_speed", g(r.rms_over_sound_speed())},
-           {"relax:shells_within_1pc", std::to_string(r.after.shells_within) + "/" +
-                                           std::to_string(r.after.shells_checked)},
+           {"relax:shells_within_1pc",
+            std::to_string(r.after.shells_within) + "/" + std::to_string(r.after.shells_checked)},
            {"relax:worst_shell_error", g(r.after.worst_error)},
            {"relax:steps", std::to_string(r.steps)},
            {"relax:particle_steps", g(r.particle_steps)}});

@@ -3,6 +3,7 @@
 #include <H5Epublic.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <iostream>
@@ -39,6 +40,18 @@ std::string thread_count_error(const std::string& text) {
 
 CLI::Validator thread_count() {
   return CLI::Validator([](std::string& text) { return thread_count_error(text); }, "POSITIVE");
+}
+
+CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v))
+          return "must be a positive number, got " + text;
+        return {};
+      },
+      "POSITIVE");
 }
 
 void warn(const std::string& program, const std::string& message) {

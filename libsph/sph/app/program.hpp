@@ -30,6 +30,10 @@ int max_threads();
 /// A CLI11 check for a thread count in [1, max_threads()], shown as POSITIVE in --help.
 CLI::Validator thread_count();
 
+/// A CLI11 check for a number > 0, shown as POSITIVE in --help like CLI::PositiveNumber, whose
+/// message ("must be a positive number, got -5") does not print the 300-digit largest double.
+CLI::Validator positive_number();
+
 /// Print `PROGRAM: warning: message` on standard error.
 void warn(const std::string& program, const std::string& message);
 
