@@ -104,6 +104,7 @@ expect_error 2 "" "$ICGEN" sod --particles notanumber
 # Thread counts: 0 or far above the cores is refused with the range, not a crash in the OpenMP
 # runtime or a 300-digit bound (issue 25, items 5 and 12).
 expect_error 2 "--particles: must be a positive number, got -5" "$ICGEN" sod --particles -5 -o neg.h5
+expect_error 2 "unknown subcommand 'bogus' (subcommands: body," "$ICGEN" bogus
 expect_error 2 "--threads: must be a whole number from 1 to" "$SPHRUN" scene.toml --threads 0
 expect_error 2 "--threads: must be a whole number from 1 to" "$SPHRUN" scene.toml --threads 100000
 expect_error 2 "OMP_NUM_THREADS must be a whole number from 1 to" env OMP_NUM_THREADS=100000 "$ICGEN" sod --particles 10 -o t.h5

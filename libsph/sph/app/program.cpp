@@ -100,7 +100,17 @@ int run(CLI::App& app, int argc, char** argv, const std::function<void()>& work)
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << program << ": error: " << e.what() << "\n"
+    std::string what = e.what();
+    // CLI11 says "A subcommand is required" for `icgen bogus` too: name the word and the
+    // subcommands instead (issue 25, item 12).
+    const auto subcommands = app.get_subcommands([](const CLI::App*) { return true; });
+    if (!subcommands.empty() && argc > 1 && argv[1][0] != '-' && app.get_subcommands().empty()) {
+      std::string names;
+      for (const CLI::App* sub : subcommands)
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+      what = std::string("unknown subcommand '") + argv[1] + "' (subcommands: " + names + ")";
+    }
+    std::cerr << program << ": error: " << what << "\n"
               << "Run with --help for more information.\n";
     io::remove_pending_temporaries();
     return exit_usage;
