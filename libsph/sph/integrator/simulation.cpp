@@ -296,8 +296,14 @@ class Simulation {
 
   std::string collapse_message(double dt, double floor) const {
     std::ostringstream m;
-    m << "time step collapsed to " << dt << " s, below the floor " << floor
-      << " s (run.dt_min) at step " << step_ << ", t = " << time_ << " s; limiting particle ID "
+    m << "time step collapsed to " << dt << " s, below the floor " << floor << " s";
+    // Without run.dt_min the floor is 1e-12 of t_end: say so, or t_end = 1e300 reads as a
+    // step of 1e-3 s that "collapsed" (issue 25, item 12).
+    if (scene_.run.dt_min > 0)
+      m << " (run.dt_min)";
+    else
+      m << " (1e-12 of t_end: more than 1e12 steps to go; run.dt_min sets the floor)";
+    m << " at step " << step_ << ", t = " << time_ << " s; limiting particle ID "
       << p_.integer(Field::particle_id)[limiting_particle()];
     return m.str();
   }
