@@ -62,6 +62,10 @@ assert c['disk']['n_particles'] == 0 and d['predicted_satellite_mass'] == 0, d"
 "$ANALYZE" profile run/snapshot_0000.h5 --bins 10 | head -1 | grep -q '^r,m_enc,rho,P,T,u,material_id' || fail "profile header"
 "$ANALYZE" image run/snapshot_0000.h5 --field Densities -o pic.png
 "$PYTHON" -c "import sys; sys.exit(open('pic.png','rb').read(8) != b'\x89PNG\r\n\x1a\n')" || fail "not a PNG"
+# -o - puts the same PNG on standard output, and no file named "-" (issue 25, item 10).
+"$ANALYZE" image run/snapshot_0000.h5 --field Densities -o - > piped.png
+cmp -s pic.png piped.png || fail "image -o - differs from the file"
+[ ! -e ./- ] || fail "image -o - wrote a file named -"
 
 # bad input: exit 1, one line naming the file
 expect_error() {  # expect_error NEEDLE command...

@@ -4,6 +4,7 @@
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
+#include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +12,7 @@
 
 #include "sph/core/error.hpp"
 #include "sph/io/atomic_file.hpp"
+#include "sph/io/streams.hpp"
 
 namespace sph::analysis {
 
@@ -119,9 +121,21 @@ void write_quicklook_png(const Particles& p, const ImageOptions& o, const std::s
     }
     std::copy(c, c + 3, rgb + 3 * k);  // VTK images start at the bottom row, as w does
   }
-  io::AtomicOutput out(png_path);
   vtkNew<vtkPNGWriter> writer;
   writer->SetInputData(img);
+  if (io::is_stream(png_path)) {  // "-": the PNG's bytes on standard output (issue 25, item 10)
+    writer->WriteToMemoryOn();
+    writer->Write();
+    vtkUnsignedCharArray* bytes = writer->GetResult();
+    if (writer->GetErrorCode() != 0 || bytes == nullptr)
+      throw InputError(png_path, "VTK could not write the PNG");
+    const auto* data = bytes->GetPointer(0);
+    io::write_standard_output(std::string(
+        reinterpret_cast<const char*>(data),
+        static_cast<std::size_t>(bytes->GetNumberOfTuples() * bytes->GetNumberOfComponents())));
+    return;
+  }
+  io::AtomicOutput out(png_path);
   writer->SetFileName(out.temporary_path().c_str());
   writer->Write();
   if (writer->GetErrorCode() != 0) throw InputError(png_path, "VTK could not write the PNG");
