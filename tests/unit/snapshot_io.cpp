@@ -302,6 +302,19 @@ TEST(SnapshotBadInput, NegativeInternalEnergyOnlyForTillotson) {
             "no error");
 }
 
+// IDs stored as floats (some writers do): whole numbers are read, a fraction is refused
+// rather than truncated by HDF5's conversion.
+TEST(SnapshotBadInput, FloatIdsMustBeWholeNumbers) {
+  test::TempDir dir;
+  const std::string to_float =
+      "m = f['PartType0/MaterialIDs'][:].astype(np.float64)\n"
+      "del f['PartType0/MaterialIDs']\n";
+  EXPECT_EQ(damaged(dir, to_float + "f['PartType0/MaterialIDs'] = m"), "no error");
+  EXPECT_NE(damaged(dir, to_float + "m[7] = 101.5\nf['PartType0/MaterialIDs'] = m")
+                .find("/PartType0/MaterialIDs entry 7 is 101.5, not a whole number"),
+            std::string::npos);
+}
+
 TEST(SnapshotBadInput, UnwritableFolderLeavesNothing) {
   try {
     write_snapshot("/nonexistent-folder/out.h5", sample_snapshot(5));

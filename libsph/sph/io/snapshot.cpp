@@ -326,7 +326,22 @@ bool read_field(hid_t group, Field f, Particles& p, std::size_t& n, bool& n_know
   }
   p.require(f);
   herr_t status = 0;
-  if (fi.kind == FieldKind::integer) {
+  if (fi.kind == FieldKind::integer && cls == H5T_FLOAT) {
+    // HDF5 would truncate 101.7 to 101: a float dataset of IDs is read only if every entry is
+    // a whole number (issue 25, item 9).
+    std::vector<double> buffer(count);
+    status = H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data());
+    const auto v = p.integer(f);
+    for (std::size_t i = 0; i < count && status >= 0; ++i) {
+      if (!(std::abs(buffer[i]) < 9.0e15) || std::trunc(buffer[i]) != buffer[i]) {
+        std::ostringstream m;
+        m.precision(17);
+        m << where << " entry " << i << " is " << buffer[i] << ", not a whole number";
+        throw InputError(name, m.str());
+      }
+      v[i] = static_cast<std::int64_t>(buffer[i]);
+    }
+  } else if (fi.kind == FieldKind::integer) {
     status = H5Dread(dataset, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.integer(f).data());
   } else if (vector) {
     const auto w = static_cast<std::size_t>(comps);
