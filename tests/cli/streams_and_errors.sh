@@ -85,6 +85,9 @@ expect_error 1 "required dataset /PartType0/SmoothingLengths" "$SPHRUN" scene.to
 # Nothing to run is an error, not "0 steps" and success (issue 25, item 9).
 expect_error 1 "late.h5: /Header Time 0.02 s is not before [run] t_end = 0.01 s" "$SPHRUN" scene.toml --ic late.h5 --out bad8
 expect_error 1 "nantime.h5: /Header Time is not finite" "$SPHRUN" scene.toml --ic nantime.h5 --out bad9
+# A step below the default floor says what the floor is (t_end = 1e300: 1e-12 of it).
+expect_error 1 "(1e-12 of t_end: more than 1e12 steps to go; run.dt_min sets the floor)" \
+  "$SPHRUN" scene.toml --ic file.h5 --out huge --set run.t_end=1e300
 # An IC without MaterialIDs runs only if the scene defines the ideal gas it becomes
 # (issue 25, item 7): scene.toml has [materials.0], scene_nomat.toml not.
 grep -v -e '^\[materials.0\]' -e '^gamma = 1.4' scene.toml > scene_nomat.toml
