@@ -65,6 +65,8 @@ expect_error 1 "--angle.*\[0, 90\]" $B --speed 1 --angle 120
 # shellcheck disable=SC2086
 expect_error 1 "nothere.h5" --target "$work/nothere.h5" --impactor "$work/imp.h5" --speed 1 --angle 0
 # shellcheck disable=SC2086
+expect_error 1 "--speed: 1e+06 km/s at contact is not below 0.1 c" $B --speed 1e6 --speed-unit kms --angle 0
+# shellcheck disable=SC2086
 expect_error 2 "--speed-unit" $B --speed 1 --speed-unit mph --angle 0
 # shellcheck disable=SC2086
 expect_error 2 "excludes" $B --speed 1 --angle 10 --impact-parameter 0.2

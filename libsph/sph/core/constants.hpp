@@ -12,6 +12,8 @@ inline constexpr double k_B = 1.380649e-23;
 inline constexpr double atomic_mass = 1.66053906660e-27;
 /// Molar gas constant, J mol^-1 K^-1 (SI 2019 exact: N_A k_B).
 inline constexpr double R_gas = 8.314462618;
+/// Speed of light in vacuum, m/s (SI exact): Newtonian hydrodynamics is meaningless near it.
+inline constexpr double speed_of_light = 299792458.0;
 
 /// Earth mass, kg (IAU 2015 nominal GM_E = 3.986004e14 m^3 s^-2 divided by CODATA 2018 G).
 inline constexpr double earth_mass = 5.9722e24;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
 #include "sph/icgen/body.hpp"
 
@@ -54,15 +55,14 @@ ImpactOrbit solve_impact_orbit(const ImpactOrbitSpec& sp) {
     throw InputError("--target/--impactor",
                      "contact distance R_t + R_i must be positive, got " + g6(sp.contact_distance));
   if (!(sp.contact_speed > 0) || !std::isfinite(sp.contact_speed))
-    throw InputError("--speed", "the speed at contact must be positive, got " +
-                                    g6(sp.contact_speed) + " m/s");
+    throw InputError("--speed",
+                     "the speed at contact must be positive, got " + g6(sp.contact_speed) + " m/s");
   if (!(sp.impact_parameter >= 0 && sp.impact_parameter <= 1))
     throw InputError("--impact-parameter/--angle",
                      "b = sin(angle) must be in [0, 1], got " + g6(sp.impact_parameter));
   if (!(sp.initial_distance >= sp.contact_distance) || !std::isfinite(sp.initial_distance))
     throw InputError("--separation", "the initial distance " + g6(sp.initial_distance) +
-                                         " m is below contact (" + g6(sp.contact_distance) +
-                                         " m)");
+                                         " m is below contact (" + g6(sp.contact_distance) + " m)");
   const double mu = sp.gravitational_constant * (sp.mass_target + sp.mass_impactor);
   const double rc = sp.contact_distance, vc = sp.contact_speed, b = sp.impact_parameter;
   const double r0 = sp.initial_distance;
@@ -89,10 +89,10 @@ ImpactOrbit solve_impact_orbit(const ImpactOrbitSpec& sp) {
     const double ra = o.specific_energy < 0
                           ? (h > 0 ? h * h / mu / (1 - o.eccentricity) : mu / -o.specific_energy)
                           : INFINITY;
-    throw InputError("--separation",
-                     "the bound orbit (v_c = " + g6(vc / o.v_esc) +
-                         " v_esc) never reaches the initial distance " + g6(r0) +
-                         " m: its apoapsis is " + g6(ra) + " m; use a smaller separation");
+    throw InputError("--separation", "the bound orbit (v_c = " + g6(vc / o.v_esc) +
+                                         " v_esc) never reaches the initial distance " + g6(r0) +
+                                         " m: its apoapsis is " + g6(ra) +
+                                         " m; use a smaller separation");
   }
   const double vt = h / r0, vr = -std::sqrt(std::max(0.0, vr2_0));
   o.initial_speed = std::hypot(vt, vr);
@@ -114,8 +114,8 @@ ImpactOrbit solve_impact_orbit(const ImpactOrbitSpec& sp) {
     gsl_set_error_handler(old);
     if (status != GSL_SUCCESS || !std::isfinite(t))
       throw NumericalError("icgen impact: time to contact: quadrature failed (" +
-                           std::string(gsl_strerror(status)) + "), estimate " + g6(t) +
-                           " s +- " + g6(err));
+                           std::string(gsl_strerror(status)) + "), estimate " + g6(t) + " s +- " +
+                           g6(err));
     o.contact_time = t;
   }
   return o;
@@ -149,20 +149,20 @@ BodySummary summarise_body(const io::Snapshot& body, const std::string& where) {
                                   " is not a number: '" + value + "'");
     }
     if (!(s.radius > 0) || !std::isfinite(s.radius))
-      throw InputError(where, std::string("/Parameters ") + body_radius_key +
-                                  " must be positive, got " + value);
+      throw InputError(
+          where, std::string("/Parameters ") + body_radius_key + " must be positive, got " + value);
     s.radius_source = "profile radius (/Parameters body:radius)";
   }
   if (s.radius_source.empty()) {
     for (std::size_t i = 0; i < p.size(); ++i)
-      s.radius = std::max(s.radius, std::sqrt(std::pow(x.x[i] - s.com[0], 2) +
-                                              std::pow(x.y[i] - s.com[1], 2) +
-                                              std::pow(x.z[i] - s.com[2], 2)));
+      s.radius = std::max(
+          s.radius, std::sqrt(std::pow(x.x[i] - s.com[0], 2) + std::pow(x.y[i] - s.com[1], 2) +
+                              std::pow(x.z[i] - s.com[2], 2)));
     s.radius_source = "largest particle distance from the centre of mass";
     // A single particle (a point mass) has no extent: such a body needs body:radius.
     if (!(s.radius > 0))
-      throw InputError(where, std::string("a body of zero extent needs /Parameters ") +
-                                  body_radius_key);
+      throw InputError(where,
+                       std::string("a body of zero extent needs /Parameters ") + body_radius_key);
   }
   return s;
 }
@@ -193,11 +193,16 @@ ImpactResult assemble_impact(const io::Snapshot& target, const io::Snapshot& imp
   sp.initial_distance = setup.separation * sp.contact_distance;
   sp.impact_parameter = b;
   sp.gravitational_constant = setup.gravitational_constant;
-  const double v_esc = std::sqrt(2 * setup.gravitational_constant * (sp.mass_target + sp.mass_impactor) /
-                                 sp.contact_distance);
+  const double v_esc = std::sqrt(2 * setup.gravitational_constant *
+                                 (sp.mass_target + sp.mass_impactor) / sp.contact_distance);
   if (!(setup.speed > 0) || !std::isfinite(setup.speed))
     throw InputError("--speed", "must be positive, got " + g6(setup.speed));
   sp.contact_speed = setup.speed_unit == SpeedUnit::vesc ? setup.speed * v_esc : setup.speed * 1e3;
+  // Newtonian gravity and SPH have no business near c (issue 25, item 9: 1e6 km/s passed).
+  if (!(sp.contact_speed < 0.1 * constants::speed_of_light))
+    throw InputError("--speed", g6(sp.contact_speed / 1e3) +
+                                    " km/s at contact is not below 0.1 c (30 000 km/s): "
+                                    "Newtonian dynamics does not hold there");
   res.orbit = solve_impact_orbit(sp);
   const ImpactOrbit& o = res.orbit;
 
