@@ -6,6 +6,7 @@
 #include <string>
 
 #include "sph/analysis/clumps.hpp"
+#include "sph/app/program.hpp"
 #include "sph/app/subcommands.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/io/streams.hpp"
@@ -22,8 +23,9 @@ struct Options {
 
 sph::app::Subcommand clumps_command("analyze", [](CLI::App& parent) {
   auto* cmd = parent.add_subcommand(
-      "clumps", "friends-of-friends clumps: i, j linked if |r_ij| < b (h_i + h_j)/2 (b = --link, "
-                "default 1.0) or |r_ij| < --absolute-link; table largest first");
+      "clumps",
+      "friends-of-friends clumps: i, j linked if |r_ij| < b (h_i + h_j)/2 (b = --link, "
+      "default 1.0) or |r_ij| < --absolute-link; table largest first");
   auto o = std::make_shared<Options>();
   cmd->add_option("snapshot", o->input, "snapshot (.h5/.hdf5), '-' = standard input")->required();
   cmd->add_option("--link", o->link, "linking factor b in units of (h_i + h_j)/2")
@@ -31,6 +33,7 @@ sph::app::Subcommand clumps_command("analyze", [](CLI::App& parent) {
   cmd->add_option("--absolute-link", o->absolute, "linking length in metres (overrides --link)");
   cmd->add_option("--min-particles", o->min_particles,
                   "smallest clump listed; smaller ones count as unbound mass")
+      ->check(sph::app::at_least(1))
       ->capture_default_str();
   cmd->add_option("--format", o->format, "tsv or json")
       ->check(CLI::IsMember({"tsv", "json"}))

@@ -11,8 +11,9 @@ namespace {
 
 sph::app::Subcommand conservation_command("analyze", [](CLI::App& parent) {
   auto* cmd = parent.add_subcommand(
-      "conservation", "drift of E_tot (relative to the largest energy term), |p|, |L| and the "
-                      "cost (wall time, particle-updates per second) from diagnostics.tsv");
+      "conservation",
+      "drift of E_tot (relative to the largest energy term), |p|, |L| and the "
+      "cost (wall time, particle-updates per second) from diagnostics.tsv");
   auto dir = std::make_shared<std::string>();
   auto format = std::make_shared<std::string>("tsv");
   cmd->add_option("run", *dir, "run folder (or its diagnostics.tsv)")->required();

@@ -33,7 +33,8 @@ sph::app::Subcommand disk_command("analyze", [](CLI::App& parent) {
   cmd->add_option("--format", o->format, "tsv or json")
       ->check(CLI::IsMember({"tsv", "json"}))
       ->capture_default_str();
-  cmd->add_option("--G", o->d.remnant.G, "gravitational constant (SI default 6.67430e-11, CODATA 2018)")
+  cmd->add_option("--G", o->d.remnant.G,
+                  "gravitational constant (SI default 6.67430e-11, CODATA 2018)")
       ->capture_default_str();
   cmd->add_option("--link", o->d.remnant.link.b, "FoF linking factor for the seed remnant")
       ->capture_default_str();
@@ -45,6 +46,7 @@ sph::app::Subcommand disk_command("analyze", [](CLI::App& parent) {
                   "fraction of the seed remnant's median density")
       ->capture_default_str();
   cmd->add_option("--max-iterations", o->d.max_iterations, "of the planet's membership")
+      ->check(sph::app::at_least(1))
       ->capture_default_str();
   cmd->add_option("--write-ids", o->write_ids,
                   "write the snapshot with DiskComponents (0 planet, 1 disk, 2 escaping) to this "
@@ -69,10 +71,9 @@ sph::app::Subcommand disk_command("analyze", [](CLI::App& parent) {
     if (o->format == "tsv")
       std::cerr << "analyze: disk: planet_radius " << res.planet_radius
                 << " m mass_within_planet_radius " << res.mass_within_planet_radius
-                << " kg roche_radius "
-                << res.roche_radius << " m disk_mass_beyond_roche " << res.disk_mass_beyond_roche
-                << " kg predicted_satellite_mass " << res.predicted_satellite_mass
-                << " kg iterations " << res.iterations << '\n';
+                << " kg roche_radius " << res.roche_radius << " m disk_mass_beyond_roche "
+                << res.disk_mass_beyond_roche << " kg predicted_satellite_mass "
+                << res.predicted_satellite_mass << " kg iterations " << res.iterations << '\n';
     sph::io::write_standard_output(o->format == "json"
                                        ? sph::analysis::format_disk_json(res, materials)
                                        : sph::analysis::format_disk_tsv(res, materials));

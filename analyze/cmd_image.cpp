@@ -4,6 +4,7 @@
 #include <string>
 
 #include "sph/analysis/quicklook_image.hpp"
+#include "sph/app/program.hpp"
 #include "sph/app/subcommands.hpp"
 #include "sph/io/snapshot.hpp"
 
@@ -26,7 +27,9 @@ sph::app::Subcommand image_command("analyze", [](CLI::App& parent) {
       ->check(CLI::IsMember({"xy", "xz", "yz"}))
       ->capture_default_str();
   cmd->add_flag("--slice", o->image.slice, "particles within h of the centre plane only");
-  cmd->add_option("--width", o->image.width, "pixels")->capture_default_str();
+  cmd->add_option("--width", o->image.width, "pixels")
+      ->check(sph::app::at_least(1))
+      ->capture_default_str();
   cmd->callback([o] {
     sph::io::ReadOptions read;
     read.required = {sph::Field::position, sph::Field::mass};

@@ -18,9 +18,10 @@ struct Options {
 };
 
 sph::app::Subcommand profile_command("analyze", [](CLI::App& parent) {
-  auto* cmd = parent.add_subcommand(
-      "profile", "radial profile (r,m_enc,rho,P,T,u,material_id,frac_<id>) as CSV, like "
-                 "icgen profile's");
+  auto* cmd =
+      parent.add_subcommand("profile",
+                            "radial profile (r,m_enc,rho,P,T,u,material_id,frac_<id>) as CSV, like "
+                            "icgen profile's");
   auto o = std::make_shared<Options>();
   cmd->add_option("snapshot", o->input, "snapshot (.h5/.hdf5), '-' = standard input")->required();
   cmd->add_option("--bins", o->p.bins, "number of shells, linear in r")->capture_default_str();

@@ -48,10 +48,14 @@ sph::app::Subcommand remnants_command("analyze", [](CLI::App& parent) {
   cmd->add_option("--opening-angle", o->r.opening_angle, "tree opening angle theta")
       ->capture_default_str();
   cmd->add_option("--min-particles", o->r.min_particles, "smallest remnant")
+      ->check(sph::app::at_least(1))
       ->capture_default_str();
   cmd->add_option("--max-remnants", o->r.max_remnants, "stop after this many remnants")
+      ->check(sph::app::at_least(1))
       ->capture_default_str();
-  cmd->add_option("--max-iterations", o->r.max_iterations, "per remnant")->capture_default_str();
+  cmd->add_option("--max-iterations", o->r.max_iterations, "per remnant")
+      ->check(sph::app::at_least(1))
+      ->capture_default_str();
   cmd->add_flag("--no-merge", o->no_merge,
                 "keep a remnant that is bound to a larger one as a pair of point masses apart");
   cmd->add_option("--write-ids", o->write_ids,

@@ -3,6 +3,7 @@
 #include <H5Epublic.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
@@ -52,6 +53,19 @@ CLI::Validator positive_number() {
         return {};
       },
       "POSITIVE");
+}
+
+CLI::Validator at_least(long long lo) {
+  return CLI::Validator(
+      [lo](std::string& text) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const long long v = std::strtoll(text.c_str(), &end, 10);
+        if (text.empty() || *end != '\0' || errno == ERANGE || v < lo)
+          return "must be a whole number of at least " + std::to_string(lo) + ", got " + text;
+        return {};
+      },
+      "");
 }
 
 void warn(const std::string& program, const std::string& message) {

@@ -34,6 +34,10 @@ CLI::Validator thread_count();
 /// message ("must be a positive number, got -5") does not print the 300-digit largest double.
 CLI::Validator positive_number();
 
+/// A CLI11 check for a whole number >= lo (counts, iterations, pixels), which adds nothing to
+/// --help: "-1" for an unsigned option would otherwise wrap to 2^64 - 1.
+CLI::Validator at_least(long long lo);
+
 /// Print `PROGRAM: warning: message` on standard error.
 void warn(const std::string& program, const std::string& message);
 
