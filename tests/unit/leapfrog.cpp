@@ -155,6 +155,7 @@ TEST(Leapfrog, InternalEnergyIsHeldAtItsMaterialsFloor) {
   EXPECT_DOUBLE_EQ(q.real(Field::internal_energy)[0], floor);
   lf2.final_kick(q, 0.5);
   EXPECT_EQ(lf2.clamped().kicks, 2);
+  // Two sums of ~5e8-sized terms: 1e-6 J is a few ulp of the 2.3e9 J total.
   EXPECT_NEAR(lf2.clamped().energy, 3.0 * ((floor - (10.0 - 5e8)) + 5e8), 1e-6);
 
   Particles g = basalt(-100.0);

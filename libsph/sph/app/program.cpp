@@ -29,10 +29,17 @@ int max_threads() {
 }
 
 namespace {
-std::string thread_count_error(const std::string& text) {
+// A whole number in decimal, the whole text, in range of long long.
+bool parse_whole(const std::string& text, long long& value) {
   char* end = nullptr;
-  const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || v < 1 || v > max_threads())
+  errno = 0;
+  value = std::strtoll(text.c_str(), &end, 10);
+  return !text.empty() && *end == '\0' && errno != ERANGE;
+}
+
+std::string thread_count_error(const std::string& text) {
+  long long v = 0;
+  if (!parse_whole(text, v) || v < 1 || v > max_threads())
     return "must be a whole number from 1 to " + std::to_string(max_threads()) + " (16 per core" +
            " of this machine's " + std::to_string(max_threads() / 16) + "), got " + text;
   return {};
@@ -58,10 +65,8 @@ CLI::Validator positive_number() {
 CLI::Validator at_least(long long lo) {
   return CLI::Validator(
       [lo](std::string& text) -> std::string {
-        char* end = nullptr;
-        errno = 0;
-        const long long v = std::strtoll(text.c_str(), &end, 10);
-        if (text.empty() || *end != '\0' || errno == ERANGE || v < lo)
+        long long v = 0;
+        if (!parse_whole(text, v) || v < lo)
           return "must be a whole number of at least " + std::to_string(lo) + ", got " + text;
         return {};
       },
