@@ -64,7 +64,9 @@ def compare_h5(ref, new, skip_parameters=False):
         for k in sorted(set(aa) | set(ab)):
             if "Parameters" in k and ("run:scene_file" in k or skip_parameters):
                 continue  # the record's own path; the text record of the scene if asked
-            if k not in aa or k not in ab:
+            if k not in aa:
+                continue  # added by the newer build (a new run-state entry): not a result
+            if k not in ab:
                 return math.inf, f"attribute {k} only in one"
             d = rel_diff(aa[k], ab[k])
             if d > worst:
@@ -86,8 +88,12 @@ def table_rows(path):
 def compare_table(ref, new):
     ha, ra = table_rows(ref)
     hb, rb = table_rows(new)
-    if ha != hb or len(ra) != len(rb):
+    # A column that only the newer table has (a column added at its end) is not a result
+    # change; the columns both have are compared. A column dropped is.
+    if any(h not in hb for h in ha) or len(ra) != len(rb):
         return math.inf, f"header or row count differs ({len(ra)} vs {len(rb)} rows)"
+    pick = [hb.index(h) for h in ha]
+    rb = [[r[i] if i < len(r) else "" for i in pick] for r in rb]
     # A column's differences are judged against its largest value (as a dataset's), so that
     # a sum that should be zero (momentum, angular momentum) is not judged by its round-off.
     scale = {}

@@ -36,6 +36,8 @@ enum class Field : std::uint8_t {
   velocity_half,         // leapfrog: v at the half step while forces use the predicted v
   internal_energy_half,  // leapfrog: u at the half step
   peak_pressure,
+  step_begin,              // individual time steps: integer time at which the particle's step began
+  step_end,                // ... and at which it ends (integrator/time_bins.hpp)
   deviatoric_stress,       // S of sigma = -P I + S (strength, issue 21): symmetric tensor
   deviatoric_stress_rate,  // dS/dt
   deviatoric_stress_half,  // leapfrog: S at the half step

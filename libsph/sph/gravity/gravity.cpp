@@ -773,23 +773,47 @@ double plummer_equivalent_softening(const GravityConfig& config, double h) {
   return 0.0;
 }
 
-double gravity_time_step(ConstVec3Span acc, std::span<const double> h, const GravityConfig& config,
-                         double eta) {
-  const std::size_t n = acc.x.size();
+namespace {
+void check_time_step_input(std::size_t n, std::span<const double> h, const GravityConfig& config) {
   if (config.softening != SofteningKind::fixed && h.size() != n)
     throw InputError("gravity time step", "smoothing_length: " + std::to_string(h.size()) +
                                               " values for " + std::to_string(n) + " particles");
+}
+
+// sqrt(2 eta eps_i / |a_i|), infinity where a = 0 (gravity_time_step's criterion).
+double particle_gravity_step(ConstVec3Span acc, std::span<const double> h,
+                             const GravityConfig& config, double eta, std::size_t i) {
+  const double a = std::sqrt(acc.x[i] * acc.x[i] + acc.y[i] * acc.y[i] + acc.z[i] * acc.z[i]);
+  const double eps =
+      plummer_equivalent_softening(config, config.softening == SofteningKind::fixed ? 0.0 : h[i]);
+  return a > 0 ? std::sqrt(2.0 * eta * eps / a) : std::numeric_limits<double>::infinity();
+}
+}  // namespace
+
+double gravity_time_step(ConstVec3Span acc, std::span<const double> h, const GravityConfig& config,
+                         double eta) {
+  const std::size_t n = acc.x.size();
+  check_time_step_input(n, h, config);
   double dt = std::numeric_limits<double>::infinity();
   const auto sn = static_cast<std::int64_t>(n);
 #pragma omp parallel for reduction(min : dt)
+  for (std::int64_t ii = 0; ii < sn; ++ii)
+    dt = std::min(dt, particle_gravity_step(acc, h, config, eta, static_cast<std::size_t>(ii)));
+  return dt;
+}
+
+void gravity_time_steps(ConstVec3Span acc, std::span<const double> h, const GravityConfig& config,
+                        double eta, std::span<double> out, std::span<const std::uint8_t> active) {
+  const std::size_t n = acc.x.size();
+  check_time_step_input(n, h, config);
+  if (out.size() != n || (!active.empty() && active.size() != n))
+    throw std::invalid_argument("gravity_time_steps: one entry per particle");
+  const auto sn = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static)
   for (std::int64_t ii = 0; ii < sn; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    const double a = std::sqrt(acc.x[i] * acc.x[i] + acc.y[i] * acc.y[i] + acc.z[i] * acc.z[i]);
-    const double eps =
-        plummer_equivalent_softening(config, config.softening == SofteningKind::fixed ? 0.0 : h[i]);
-    if (a > 0) dt = std::min(dt, std::sqrt(2.0 * eta * eps / a));
+    if (active.empty() || active[i]) out[i] = particle_gravity_step(acc, h, config, eta, i);
   }
-  return dt;
 }
 
 }  // namespace sph::gravity

@@ -150,5 +150,10 @@ double plummer_equivalent_softening(const GravityConfig& config, double h);
 /// softening; returns the minimum over particles (infinity if all a = 0).
 double gravity_time_step(ConstVec3Span acc, std::span<const double> h, const GravityConfig& config,
                          double eta = 0.025);
+/// The same criterion per particle, into `out` (one entry per particle; infinity where a = 0),
+/// for the particles marked in `active` (empty: all); the others' entries are left alone.
+void gravity_time_steps(ConstVec3Span acc, std::span<const double> h, const GravityConfig& config,
+                        double eta, std::span<double> out,
+                        std::span<const std::uint8_t> active = {});
 
 }  // namespace sph::gravity

@@ -21,6 +21,9 @@ void visit_run_state(State& s, F&& f) {
   f("E_pot0", s.initial.potential);
   f("p_scale0", s.initial.momentum_scale);
   f("gravity_dt", s.gravity_time_step);
+  f("bins_t_begin", s.bins_t_begin);
+  f("bins_t_end", s.bins_t_end);
+  f("bins_now", s.bins_now);
   for (int c = 0; c < 3; ++c) {
     f("p0_" + std::to_string(c), s.initial.momentum[static_cast<std::size_t>(c)]);
     f("L0_" + std::to_string(c), s.initial.angular_momentum[static_cast<std::size_t>(c)]);

@@ -21,6 +21,9 @@ struct RunState {
   int snapshot_index = 0;
   Conserved initial;  ///< conserved quantities at t = 0 (the drifts' reference)
   double gravity_time_step = 0;
+  /// [run] time_bins: the output interval's timeline and its integer time (time_bins.hpp).
+  double bins_t_begin = 0, bins_t_end = 0;
+  long bins_now = 0;
 };
 
 using Parameters = std::vector<std::pair<std::string, std::string>>;

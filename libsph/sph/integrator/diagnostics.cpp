@@ -61,12 +61,16 @@ DiagnosticsTable::DiagnosticsTable(const std::string& path, long resume_step) : 
   }
   const bool fresh = !exists || resume_step < 0;
   file_ = std::fopen(path.c_str(), fresh ? "w" : "a");
-  if (!file_) throw InputError(path, std::string("cannot write diagnostics: ") + std::strerror(errno));
+  if (!file_)
+    throw InputError(path, std::string("cannot write diagnostics: ") + std::strerror(errno));
   if (fresh || !exists) {
-    std::fputs("step\ttime\tdt\tE_kin\tE_int\tE_pot\tE_tot\tp_x\tp_y\tp_z\tL_x\tL_y\tL_z\twall_s\tupdates_per_s",
-               file_);
-    for (auto name : phase_names) std::fprintf(file_, "\tt_%.*s", static_cast<int>(name.size()), name.data());
-    std::fputs("\tp_scale", file_);
+    std::fputs(
+        "step\ttime\tdt\tE_kin\tE_int\tE_pot\tE_tot\tp_x\tp_y\tp_z\tL_x\tL_y\tL_z\twall_s\tupdates_"
+        "per_s",
+        file_);
+    for (auto name : phase_names)
+      std::fprintf(file_, "\tt_%.*s", static_cast<int>(name.size()), name.data());
+    std::fputs("\tp_scale\tactive", file_);
     std::fputc('\n', file_);
   }
 }
@@ -77,7 +81,8 @@ DiagnosticsTable::~DiagnosticsTable() {
 
 void DiagnosticsTable::write(long step, double time, double dt, const Conserved& c, double wall_s,
                              double updates_per_s,
-                             const std::array<double, phase_count>& phase_seconds) {
+                             const std::array<double, phase_count>& phase_seconds,
+                             std::size_t active) {
   std::fprintf(file_,
                "%ld\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g\t%"
                ".17g\t%.6f\t%.6g",
@@ -85,10 +90,12 @@ void DiagnosticsTable::write(long step, double time, double dt, const Conserved&
                c.momentum[1], c.momentum[2], c.angular_momentum[0], c.angular_momentum[1],
                c.angular_momentum[2], wall_s, updates_per_s);
   for (double s : phase_seconds) std::fprintf(file_, "\t%.6g", s);
-  std::fprintf(file_, "\t%.17g", c.momentum_scale);
+  std::fprintf(file_, "\t%.17g\t%zu", c.momentum_scale, active);
   std::fputc('\n', file_);
 }
 
-void DiagnosticsTable::flush() { std::fflush(file_); }
+void DiagnosticsTable::flush() {
+  std::fflush(file_);
+}
 
 }  // namespace sph::integrator

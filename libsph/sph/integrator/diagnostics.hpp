@@ -2,7 +2,7 @@
 // Conserved quantities and the diagnostics table (PRODUCT.md: diagnostics.tsv columns
 // `step time dt E_kin E_int E_pot E_tot p_x p_y p_z L_x L_y L_z wall_s updates_per_s`, then
 // the wall time of each phase in that step, then p_scale = sum m|v|, the scale of momentum
-// drift).
+// drift, then `active`: the particles updated in that step (all, unless [run] time_bins)).
 #include <array>
 #include <cstdio>
 #include <string>
@@ -32,7 +32,8 @@ class DiagnosticsTable {
   DiagnosticsTable& operator=(const DiagnosticsTable&) = delete;
 
   void write(long step, double time, double dt, const Conserved& c, double wall_s,
-             double updates_per_s, const std::array<double, phase_count>& phase_seconds);
+             double updates_per_s, const std::array<double, phase_count>& phase_seconds,
+             std::size_t active);
   void flush();
 
  private:

@@ -118,8 +118,10 @@ Field drifted_by(const Evolution& e) {
 
 // Only over the scalar bounded quantities (u; energy is m u). The count is an exact parallel
 // reduction; the energy, when anything was clamped, a serial sum in particle order, so that
-// neither depends on the thread count.
-void Leapfrog::record_clamp(const Particles& p, const Evolution& e, Field from, double half) const {
+// neither depends on the thread count. half(i): the kick's half step; selected(i): kicked.
+template <class Half, class Selected>
+void Leapfrog::record_clamp(const Particles& p, const Evolution& e, Field from, const Half& half,
+                            const Selected& selected) const {
   if (!e.bounded_below || info(e.value).kind != FieldKind::real || !p.has(Field::mass)) return;
   const auto q = p.component(from, 0);
   const auto r = p.component(e.rate, 0);
@@ -128,10 +130,12 @@ void Leapfrog::record_clamp(const Particles& p, const Evolution& e, Field from, 
   with_floor(p, materials_, [&](const auto& floor) {
     long below = 0;
 #pragma omp parallel for schedule(static) reduction(+ : below)
-    for (std::size_t i = 0; i < n; ++i) below += q[i] + half * r[i] < floor(i) ? 1 : 0;
+    for (std::size_t i = 0; i < n; ++i)
+      below += selected(i) && q[i] + half(i) * r[i] < floor(i) ? 1 : 0;
     if (below == 0) return;
     for (std::size_t i = 0; i < n; ++i) {
-      const double k = q[i] + half * r[i];
+      if (!selected(i)) continue;
+      const double k = q[i] + half(i) * r[i];
       const double lowest = floor(i);
       if (k < lowest) {
         ++clamped_.kicks;
@@ -139,6 +143,11 @@ void Leapfrog::record_clamp(const Particles& p, const Evolution& e, Field from, 
       }
     }
   });
+}
+
+void Leapfrog::record_clamp(const Particles& p, const Evolution& e, Field from, double half) const {
+  record_clamp(
+      p, e, from, [half](std::size_t) { return half; }, [](std::size_t) { return true; });
 }
 
 bool Leapfrog::kicked(const Evolution& e) const {
@@ -163,6 +172,77 @@ void Leapfrog::final_kick(Particles& p, double dt) const {
     if (!kicked(e)) continue;
     record_clamp(p, e, e.half, 0.5 * dt);
     half_kick(p, e, e.half, e.value, 0.5 * dt, materials_);
+  }
+}
+
+void Leapfrog::drift(Particles& p, double dt) const {
+  for (const Evolution& e : evolved_quantities()) {
+    if (!kicked(e)) continue;
+    const Field drifted = drifted_by(e);
+    if (drifted == Field::count_) continue;
+    const std::size_t n = p.size();
+    for (int c = 0; c < component_count(info(e.value).kind); ++c) {
+      auto x = p.component(drifted, c);
+      const auto vh = std::as_const(p).component(e.half, c);
+      const bool wrap = drifted == Field::position && boundary_.periodic[c];
+      const double L = boundary_.length[c];
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        x[i] += dt * vh[i];
+        if (wrap) x[i] -= L * std::floor(x[i] / L);
+      }
+    }
+  }
+}
+
+void Leapfrog::predict(Particles& p, std::span<const double> offset) const {
+  const std::size_t n = p.size();
+  for (const Evolution& e : evolved_quantities()) {
+    if (!kicked(e)) continue;
+    for (int c = 0; c < component_count(info(e.value).kind); ++c) {
+      auto q = p.component(e.value, c);
+      const auto qh = std::as_const(p).component(e.half, c);
+      const auto r = std::as_const(p).component(e.rate, c);
+      auto body = [&](const auto& floor) {
+#pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) q[i] = floor(i, qh[i] + offset[i] * r[i]);
+      };
+      if (e.bounded_below)
+        with_floor(p, materials_, [&](const auto& lowest) {
+          body([&](std::size_t i, double x) { return std::max(lowest(i), x); });
+        });
+      else
+        body([](std::size_t, double x) { return x; });
+    }
+  }
+}
+
+void Leapfrog::kick(Particles& p, Kick kind, std::span<const double> half,
+                    std::span<const std::uint8_t> selected) const {
+  const std::size_t n = p.size();
+  for (const Evolution& e : evolved_quantities()) {
+    if (!kicked(e)) continue;
+    const Field from = kind == Kick::opening ? e.value : e.half;
+    const Field to = kind == Kick::closing ? e.value : e.half;
+    record_clamp(
+        p, e, from, [&](std::size_t i) { return half[i]; },
+        [&](std::size_t i) { return selected[i] != 0; });
+    for (int c = 0; c < component_count(info(e.value).kind); ++c) {
+      const auto q = std::as_const(p).component(from, c);
+      const auto r = std::as_const(p).component(e.rate, c);
+      auto out = p.component(to, c);
+      auto body = [&](const auto& floor) {
+#pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < n; ++i)
+          if (selected[i]) out[i] = floor(i, q[i] + half[i] * r[i]);
+      };
+      if (e.bounded_below)
+        with_floor(p, materials_, [&](const auto& lowest) {
+          body([&](std::size_t i, double x) { return std::max(lowest(i), x); });
+        });
+      else
+        body([](std::size_t, double x) { return x; });
+    }
   }
 }
 

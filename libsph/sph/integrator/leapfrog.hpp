@@ -9,6 +9,8 @@
 // result does not depend on the thread count. u is held at its material's floor (0 for an
 // ideal gas, -E0 eta^2/2 for Tillotson: eos::Materials::lowest_internal_energy); what the
 // floor adds is recorded, since a floor that creates energy is numerical trouble.
+#include <cstdint>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -31,6 +33,20 @@ class Leapfrog {
   /// Second half kick with the new rates.
   void final_kick(Particles& p, double dt) const;
 
+  // ---- individual time steps (time_bins.hpp): the same scheme, each particle on its own
+  // step [t_b, t_b + dt_i]: opening kick q_half = q + r dt_i/2 at t_b; x += v_half dt for every
+  // sub-step; predicted q = q_half + r (t - t_b - dt_i/2) at any t within the step; closing
+  // kick q = q_half + r dt_i/2 at t_b + dt_i. Alone in one bin, a particle integrates as above.
+  /// x += v_half dt for every particle (wrapped into a periodic box).
+  void drift(Particles& p, double dt) const;
+  /// Every kicked value predicted from its half-step copy: q = q_half + r offset[i].
+  void predict(Particles& p, std::span<const double> offset) const;
+  /// For the particles with selected[i]: closing q = q_half + r half[i]; opening
+  /// q_half = q + r half[i]; correction q_half += r half[i] (a step cut short by the limiter).
+  enum class Kick { closing, opening, correction };
+  void kick(Particles& p, Kick kind, std::span<const double> half,
+            std::span<const std::uint8_t> selected) const;
+
   /// What the floor of bounded quantities (u) added over the run: the half kicks (first and
   /// second) whose value it raised, and m (floor - (q + r dt/2)) summed over them, J.
   /// A floor that creates energy is numerical trouble: the run summary reports it.
@@ -43,6 +59,9 @@ class Leapfrog {
  private:
   bool kicked(const Evolution& e) const;
   void record_clamp(const Particles& p, const Evolution& e, Field from, double half) const;
+  template <class Half, class Selected>
+  void record_clamp(const Particles& p, const Evolution& e, Field from, const Half& half,
+                    const Selected& selected) const;
   std::vector<Field> evolved_;
   tree::Boundary boundary_;
   const eos::Materials* materials_;

@@ -63,6 +63,23 @@ void print_run_summary(const std::string& program, const RunSummary& s, const Ph
                  gravity->seconds_walk, gravity->particle_interactions * per_call,
                  gravity->multipole_interactions * per_call);
   }
+  if (!s.particles_per_bin.empty()) {
+    std::string bins;
+    for (std::size_t b = 0; b < s.particles_per_bin.size(); ++b)
+      if (s.particles_per_bin[b] > 0)
+        bins += " " + std::to_string(b) + " (" + fmt("%.3g", s.bin_seconds[b]) +
+                " s): " + std::to_string(s.particles_per_bin[b]);
+    std::fprintf(stderr, "%s: particles per time bin at the end:%s\n", program.c_str(),
+                 bins.c_str());
+    std::fprintf(stderr,
+                 "%s: time bins: %.4g particle-updates, %.1f%% fewer than %.4g for one global "
+                 "step over the same steps\n",
+                 program.c_str(), s.particle_updates,
+                 s.particle_updates_global > 0
+                     ? 100 * (1 - s.particle_updates / s.particle_updates_global)
+                     : 0.0,
+                 s.particle_updates_global);
+  }
   std::string limits;
   for (std::size_t k = 0; k < step_limit_count; ++k)
     if (s.steps_limited_by[k] > 0)

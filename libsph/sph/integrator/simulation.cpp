@@ -23,7 +23,9 @@
 #include "sph/integrator/leapfrog.hpp"
 #include "sph/integrator/run_report.hpp"
 #include "sph/integrator/step_recipe.hpp"
+#include "sph/integrator/time_bins.hpp"
 #include "sph/integrator/time_step.hpp"
+#include "sph/physics/hydro/prediction.hpp"
 
 namespace sph::integrator {
 namespace {
@@ -71,6 +73,13 @@ class Simulation {
     snapshot_index_ = r.snapshot_index;
     initial_ = r.initial;
     recipe_.restore_gravity_time_step(r.gravity_time_step);
+    if (binned()) {
+      if (!p_.has(Field::step_begin) || !p_.has(Field::step_end))
+        throw InputError(scene_.run.output_dir + "/checkpoint.h5",
+                         "[run] time_bins is on but the checkpoint has no time bins (it was "
+                         "written by a run with one global step)");
+      bins_.restore(r.bins_t_begin, r.bins_t_end, r.bins_now);
+    }
     resumed_ = true;
   }
 
@@ -81,17 +90,23 @@ class Simulation {
     if (files) fs::create_directories(scene_.run.output_dir);
     std::optional<DiagnosticsTable> table;
     if (files) table.emplace(scene_.run.output_dir + "/diagnostics.tsv", resumed_ ? step_ : -1);
+    const double t_end = scene_.run.t_end;
     if (!resumed_) {
-      derivatives();
+      if (binned()) {
+        // All particles active at integer time 0 of the first output interval.
+        bins_.start_interval(p_, time_, first_interval_end());
+        derivatives(IntegerTime{0});
+      } else {
+        derivatives();
+      }
       check_state("initial state");
       if (options_.progress) warn_about_scales();
       initial_ = measure(p_);
       next_snapshot_time_ = time_;
       write_due_snapshot();
-      if (table) table->write(step_, time_, 0.0, initial_, 0.0, 0.0, timer_.step());
+      if (binned()) open_steps();
+      if (table) table->write(step_, time_, 0.0, initial_, 0.0, 0.0, timer_.step(), p_.size());
     }
-    const double t_end = scene_.run.t_end;
-    const double dt_floor = scene_.run.dt_min > 0 ? scene_.run.dt_min : 1e-12 * t_end;
     auto last_checkpoint = clock_type::now();
     auto last_progress = clock_type::now();
     long steps_this_run = 0;
@@ -101,35 +116,26 @@ class Simulation {
       if (scene_.run.max_steps > 0 && step_ >= scene_.run.max_steps) break;
       timer_.new_step();
       const auto step_start = clock_type::now();
-      auto [dt, limit] = time_step();
-      // Land exactly on snapshot times and the end time.
-      const double to_output = std::min(t_end - time_, next_snapshot_time_ - time_);
-      if (to_output < dt) dt = to_output, limit = StepLimit::output;
-      if (!(dt >= dt_floor) && time_ + dt < t_end * (1 - 1e-14) &&
-          time_ + dt < next_snapshot_time_ * (1 - 1e-14))
-        fail(collapse_message(dt, dt_floor));
-      kick_drift(dt);
-      derivatives();
-      final_kick(dt);
-      time_ += dt;
+      const auto [dt, active] = binned() ? binned_step() : global_step();
       ++step_;
       ++steps_this_run;
-      ++steps_limited_by_[static_cast<std::size_t>(limit)];
       check_state("step");
-      const double step_wall =
-          std::chrono::duration<double>(clock_type::now() - step_start).count();
-      updates += static_cast<double>(p_.size());
-      const Conserved now = measure(p_);
-      track_drift(now);
+      updates += static_cast<double>(active);
+      updates_global_ += static_cast<double>(p_.size());
       {
         auto io = timer_.time(Phase::io);
         write_due_snapshot();
       }
+      if (binned() && time_ < t_end * (1 - 1e-14)) open_steps();
+      const double step_wall =
+          std::chrono::duration<double>(clock_type::now() - step_start).count();
+      const Conserved now = measure(p_);
+      track_drift(now);
       const double wall = std::chrono::duration<double>(clock_type::now() - start).count();
       if (table)
         table->write(step_, time_, dt, now, wall,
-                     step_wall > 0 ? static_cast<double>(p_.size()) / step_wall : 0.0,
-                     timer_.step());
+                     step_wall > 0 ? static_cast<double>(active) / step_wall : 0.0, timer_.step(),
+                     active);
       if (files && scene_.run.checkpoint_every > 0 &&
           std::chrono::duration<double>(clock_type::now() - last_checkpoint).count() >=
               scene_.run.checkpoint_every) {
@@ -164,6 +170,14 @@ class Simulation {
     s.angular_momentum_drift = drift_.angular_momentum();
     s.snapshots_written = snapshots_written_;
     s.steps_limited_by = steps_limited_by_;
+    s.particle_updates = updates;
+    s.particle_updates_global = updates_global_;
+    if (binned()) {
+      const auto h = bins_.histogram(p_);
+      s.particles_per_bin.assign(h.begin(), h.end());
+      for (int b = 0; b <= max_bin; ++b)
+        s.bin_seconds.push_back(bins_.timeline().step(static_cast<TimeBin>(b)));
+    }
     if (options_.progress)
       print_run_summary(options_.program, s, timer_,
                         scene_.self_gravity ? &recipe_.gravity_totals() : nullptr);
@@ -187,12 +201,105 @@ class Simulation {
   }
 
   // ---- the step recipe (step_recipe.hpp) ----------------------------------------------
-  void derivatives() {
+  void derivatives(std::optional<IntegerTime> active_at = std::nullopt) {
     try {
-      recipe_.derivatives(p_, step_, time_, timer_);
+      recipe_.derivatives(p_, step_, time_, timer_, active_at);
     } catch (const NumericalError& e) {
       fail(e.what());
     }
+  }
+
+  // ---- one step --------------------------------------------------------------------------
+  struct StepTaken {
+    double dt;
+    std::size_t active;
+  };
+
+  // One global step: kick-drift-kick with the smallest step of all particles' criteria.
+  StepTaken global_step() {
+    const double t_end = scene_.run.t_end;
+    auto [dt, limit] = time_step();
+    // Land exactly on snapshot times and the end time.
+    const double to_output = std::min(t_end - time_, next_snapshot_time_ - time_);
+    if (to_output < dt) dt = to_output, limit = StepLimit::output;
+    if (!(dt >= dt_floor()) && time_ + dt < t_end * (1 - 1e-14) &&
+        time_ + dt < next_snapshot_time_ * (1 - 1e-14))
+      fail(collapse_message(dt, dt_floor(), limiting_particle()));
+    kick_drift(dt);
+    derivatives();
+    final_kick(dt);
+    time_ += dt;
+    ++steps_limited_by_[static_cast<std::size_t>(limit)];
+    return {dt, p_.size()};
+  }
+
+  // ---- individual time steps (time_bins.hpp) ----------------------------------------------
+  bool binned() const { return scene_.run.time_bins; }
+
+  // Outputs are full synchronisations: each interval of the timeline ends at the next one.
+  double first_interval_end() const {
+    const double every = scene_.run.snapshot_every;
+    return every > 0 ? std::min(time_ + every, scene_.run.t_end) : scene_.run.t_end;
+  }
+
+  // To the next end of any particle's step: drift all, predict the inactive ones, new rates
+  // for the active ones and their closing kicks.
+  StepTaken binned_step() {
+    const IntegerTime ti = bins_.next_end(p_);
+    const double t_new = bins_.timeline().time(ti);
+    const double dt = t_new - time_;
+    {
+      auto t = timer_.time(Phase::integrate);
+      leapfrog_.drift(p_, dt);
+      bins_.advance(ti);
+      time_ = t_new;
+      if (scene_.hydro) {
+        bins_.inactive(p_, mask_);
+        physics::predict_density_and_h(p_, dt, scene_.run.dimension, mask_);
+      }
+      bins_.prediction_offsets(p_, offsets_);
+      leapfrog_.predict(p_, offsets_);
+    }
+    derivatives(ti);
+    auto t = timer_.time(Phase::integrate);
+    const auto active = recipe_.active_mask();
+    bins_.half_steps(p_, offsets_);
+    leapfrog_.kick(p_, Leapfrog::Kick::closing, offsets_, active);
+    std::size_t count = 0;
+    for (const std::uint8_t a : active) count += a;
+    return {dt, count};
+  }
+
+  // New steps for the particles whose step ended now (all of them at an output, where the
+  // next interval begins), and their opening kicks; the limiter's wake-ups.
+  void open_steps() {
+    if (bins_.now() == max_ticks) bins_.start_interval(p_, time_, interval_end());
+    auto t = timer_.time(Phase::integrate);
+    bins_.inactive(p_, mask_);
+    for (auto& m : mask_) m = m ? 0 : 1;  // active
+    wanted_.assign(p_.size(), std::numeric_limits<double>::infinity());
+    recipe_.particle_time_steps(p_, wanted_);
+    std::size_t shortest = p_.size();
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      if (mask_[i] && (shortest == p_.size() || !(wanted_[i] >= wanted_[shortest]))) shortest = i;
+    if (shortest < p_.size() && !(wanted_[shortest] >= dt_floor()))
+      fail(collapse_message(wanted_[shortest], dt_floor(), shortest));
+    const TimeBins::NewSteps steps = bins_.begin_steps(
+        p_, mask_, wanted_,
+        scene_.hydro && scene_.run.time_step_limiter ? &recipe_.search() : nullptr, opening_,
+        correction_, woken_);
+    if (steps.collapsed != TimeBins::NewSteps{}.collapsed)
+      fail(collapse_message(wanted_[steps.collapsed], bins_.timeline().time_base(),
+                            steps.collapsed));
+    leapfrog_.kick(p_, Leapfrog::Kick::opening, opening_, mask_);
+    if (steps.woken > 0) leapfrog_.kick(p_, Leapfrog::Kick::correction, correction_, woken_);
+  }
+
+  // The next output after time_ (write_due_snapshot has moved next_snapshot_time_ on).
+  double interval_end() const { return std::min(next_snapshot_time_, scene_.run.t_end); }
+
+  double dt_floor() const {
+    return scene_.run.dt_min > 0 ? scene_.run.dt_min : 1e-12 * scene_.run.t_end;
   }
 
   std::pair<double, StepLimit> time_step() const {
@@ -294,7 +401,7 @@ class Simulation {
     fail(m.str());
   }
 
-  std::string collapse_message(double dt, double floor) const {
+  std::string collapse_message(double dt, double floor, std::size_t particle) const {
     std::ostringstream m;
     m << "time step collapsed to " << dt << " s, below the floor " << floor << " s";
     // Without run.dt_min the floor is 1e-12 of t_end: say so, or t_end = 1e300 reads as a
@@ -304,7 +411,7 @@ class Simulation {
     else
       m << " (1e-12 of t_end: more than 1e12 steps to go; run.dt_min sets the floor)";
     m << " at step " << step_ << ", t = " << time_ << " s; limiting particle ID "
-      << p_.integer(Field::particle_id)[limiting_particle()];
+      << p_.integer(Field::particle_id)[particle];
     return m.str();
   }
 
@@ -361,6 +468,8 @@ class Simulation {
   }
 
   void write_due_snapshot() {
+    // With time bins, outputs fall only on the full synchronisation that ends an interval.
+    if (binned() && bins_.now() != max_ticks && step_ > 0) return;
     if (time_ < next_snapshot_time_ * (1 - 1e-12) && time_ < scene_.run.t_end * (1 - 1e-14)) return;
     {
       write_snapshot_now();
@@ -381,6 +490,11 @@ class Simulation {
     r.snapshot_index = snapshot_index_;
     r.initial = initial_;
     r.gravity_time_step = recipe_.gravity_time_step();
+    if (binned()) {
+      r.bins_t_begin = bins_.timeline().t_begin();
+      r.bins_t_end = bins_.timeline().t_end();
+      r.bins_now = bins_.now();
+    }
     integrator::write_checkpoint(scene_.run.output_dir + "/checkpoint.h5", header_,
                                  run_parameters(), r, p_);
   }
@@ -410,6 +524,10 @@ class Simulation {
   Leapfrog leapfrog_;
   PhaseTimer timer_;
   std::array<long, step_limit_count> steps_limited_by_{};  // this process's steps
+  double updates_global_ = 0;  // N per step: what one global step would have updated
+  TimeBins bins_;
+  std::vector<std::uint8_t> mask_, woken_;  // scratch of the binned steps
+  std::vector<double> offsets_, wanted_, opening_, correction_;
 };
 
 }  // namespace

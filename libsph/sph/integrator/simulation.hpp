@@ -11,6 +11,7 @@
 // global step from the CFL, acceleration, energy-change and gravity criteria. The step is
 // global now; the criteria are per particle so that power-of-two time-step bins can follow.
 #include <array>
+#include <vector>
 #include <functional>
 #include <string>
 
@@ -48,8 +49,15 @@ struct RunSummary {
   long omega_floored = 0;
   long interface_floored = 0;
   int snapshots_written = 0;
-  /// This process's steps by what set them (index: integrator::StepLimit).
+  /// This process's steps by what set them (index: integrator::StepLimit; global step only).
   std::array<long, step_limit_count> steps_limited_by{};
+  /// [run] time_bins: particles per bin at the end (index: bin, a step of 2^bin ticks of
+  /// the last output interval, bin_seconds[bin] s), and the particle-updates of this process
+  /// against the N per step that one global step would have made.
+  std::vector<long> particles_per_bin;
+  std::vector<double> bin_seconds;
+  double particle_updates = 0;
+  double particle_updates_global = 0;
 };
 
 /// Run `scene` from `initial` (already read; validated). Writes snapshots, diagnostics.tsv

@@ -101,9 +101,11 @@ std::vector<Field> StepRecipe::evolved() const {
 
 // ---- the recipe ------------------------------------------------------------------------
 
-void StepRecipe::derivatives(Particles& p, long step, double time, PhaseTimer& timer) {
+void StepRecipe::derivatives(Particles& p, long step, double time, PhaseTimer& timer,
+                             std::optional<std::int64_t> active_at) {
   const bool relative = self_gravity_ && self_gravity_->relative_criterion() && step > 0;
   sort_and_build_tree(p, relative, timer);
+  select_active(p, active_at);
   if (scene_.hydro) {
     {
       auto t = timer.time(Phase::density);
@@ -119,7 +121,9 @@ void StepRecipe::derivatives(Particles& p, long step, double time, PhaseTimer& t
     }
   } else {
     auto a = p.vec(Field::acceleration);
-    for (int c = 0; c < 3; ++c) std::fill(a[c].begin(), a[c].end(), 0.0);
+    for (int c = 0; c < 3; ++c)
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (active_.empty() || active_[i]) a[c][i] = 0.0;
   }
   if (self_gravity_) {
     auto t = timer.time(Phase::gravity);
@@ -127,8 +131,18 @@ void StepRecipe::derivatives(Particles& p, long step, double time, PhaseTimer& t
   }
   if (scene_.damping) {
     auto t = timer.time(Phase::integrate);
-    physics::apply_damping(p, *scene_.damping);
+    physics::apply_damping(p, *scene_.damping, active_);
   }
+}
+
+// After the sort: the mask follows the particles' new order.
+void StepRecipe::select_active(const Particles& p, std::optional<std::int64_t> active_at) {
+  active_.clear();
+  if (!active_at) return;
+  const auto end = p.integer(Field::step_end);
+  active_.resize(p.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < p.size(); ++i) active_[i] = end[i] == *active_at ? 1 : 0;
 }
 
 // ---- the stages ------------------------------------------------------------------------
@@ -163,7 +177,8 @@ void StepRecipe::sort_and_build_tree(Particles& p, bool keep_previous_accelerati
 
 void StepRecipe::density(Particles& p, long step, double time) {
   try {
-    density_stats_ = physics::compute_density(p, search_, *scene_.hydro, scene_.run.dimension);
+    density_stats_ =
+        physics::compute_density(p, search_, *scene_.hydro, scene_.run.dimension, active_);
     density_floors_.omega +=
         static_cast<long>(density_stats_.omega_floored + density_stats_.interface_omega_floored);
     density_floors_.interface += static_cast<long>(density_stats_.interface_floored);
@@ -180,12 +195,13 @@ void StepRecipe::forces(Particles& p) {
   fc.viscosity = scene_.artificial_viscosity ? &*scene_.artificial_viscosity : nullptr;
   fc.conductivity = scene_.artificial_conductivity ? &*scene_.artificial_conductivity : nullptr;
   fc.dimension = scene_.run.dimension;
+  fc.active = active_;
   physics::compute_hydro_forces(p, search_, fc);
 }
 
 void StepRecipe::gravity(Particles& p, bool relative) {
   const gravity::GravityResult r = self_gravity_->apply(
-      p, relative ? ConstVec3Span{prev_x_, prev_y_, prev_z_} : ConstVec3Span{}, &tree_);
+      p, relative ? ConstVec3Span{prev_x_, prev_y_, prev_z_} : ConstVec3Span{}, &tree_, active_);
   gravity_totals_.seconds_tree += r.seconds_tree;
   gravity_totals_.seconds_grad_h += r.seconds_grad_h;
   gravity_totals_.seconds_walk += r.seconds_walk;
@@ -225,6 +241,21 @@ std::pair<double, StepLimit> StepRecipe::time_step(const Particles& p, double fa
     limit = StepLimit::output;
   }
   return {dt, limit};
+}
+
+void StepRecipe::particle_time_steps(const Particles& p, std::span<double> out) const {
+  const TimeStepCriteria crit = criteria(p);
+  const bool hydro = scene_.hydro.has_value();
+  const std::span<const double> gravity_steps =
+      self_gravity_ ? self_gravity_->particle_time_steps() : std::span<const double>{};
+  const double dt_max = scene_.run.dt_max;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!active_.empty() && !active_[i]) continue;
+    double dt = std::min(particle_time_step(p, i, crit, hydro), dt_max);
+    if (!gravity_steps.empty()) dt = std::min(dt, gravity_steps[i]);
+    out[i] = dt;
+  }
 }
 
 std::size_t StepRecipe::limiting_particle(const Particles& p) const {

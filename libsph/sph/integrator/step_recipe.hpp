@@ -7,7 +7,9 @@
 // and the global time step from the criteria they leave behind. The recipe owns the step's
 // tree: the SPH loops walk it with their own groups and supports, gravity refreshes its radii
 // and takes its multipoles from it. Each stage is timed into its phase (diagnostics.tsv).
+#include <cstdint>
 #include <optional>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -37,7 +39,20 @@ class StepRecipe {
   /// Every rate at the current positions and velocities (acceleration, internal_energy_rate,
   /// potential, ...). Re-sorts `p` along the Morton curve. Throws NumericalError (naming the
   /// particle, `step` and `time`) when the density loop fails.
-  void derivatives(Particles& p, long step, double time, PhaseTimer& timer);
+  /// `active_at` (individual time steps, time_bins.hpp): only the particles whose step ends
+  /// at this integer time (Field::step_end) get new rates; the others keep theirs and are
+  /// read by their neighbours as they are (predicted by the caller). The EOS is updated for
+  /// all, so that an inactive particle's P and c follow its predicted rho and u.
+  void derivatives(Particles& p, long step, double time, PhaseTimer& timer,
+                   std::optional<std::int64_t> active_at = std::nullopt);
+  /// The last derivatives()' active particles (one entry per particle, in the order it
+  /// left them; empty: all were active).
+  std::span<const std::uint8_t> active_mask() const { return active_; }
+  /// Each active particle's own step (the other entries are left alone): the smallest of
+  /// its CFL, acceleration and energy criteria, its gravity criterion and dt_max.
+  void particle_time_steps(const Particles& p, std::span<double> out) const;
+  /// The step's neighbour search (valid after derivatives() with [hydro]).
+  const tree::NeighbourSearch& search() const { return search_; }
 
   /// The global step and what set it (the smallest criterion; ties go to the first in
   /// StepLimit); `fallback` is the step when no criterion applies.
@@ -70,6 +85,7 @@ class StepRecipe {
   void density(Particles& p, long step, double time);
   void forces(Particles& p);
   void gravity(Particles& p, bool relative);
+  void select_active(const Particles& p, std::optional<std::int64_t> active_at);
   TimeStepCriteria criteria(const Particles& p) const;
 
   const scene::Scene& scene_;
@@ -84,6 +100,7 @@ class StepRecipe {
   GravityTotals gravity_totals_;
   DensityFloors density_floors_;
   std::vector<Field> dropped_;
+  std::vector<std::uint8_t> active_;  // empty: all active
 };
 
 }  // namespace sph::integrator

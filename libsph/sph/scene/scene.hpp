@@ -34,6 +34,12 @@ struct RunConfig {
   /// after every EOS update P_peak = max(P_peak, P), starting from the IC's PeakPressures if
   /// it has them, else from the first pressure. Needs [hydro]. Off: the field is not allocated.
   bool track_peak_pressure = false;
+  /// Individual time steps: each particle on its own power-of-two step (integrator/
+  /// time_bins.hpp). Off: one global step.
+  bool time_bins = false;
+  /// With time_bins: the limiter (no step above 4 times a neighbour's; waking). Off only to
+  /// show what it prevents (a blast that runs through cold gas unseen).
+  bool time_step_limiter = true;
 };
 
 template <class Keys>
@@ -48,6 +54,8 @@ void declare_keys(Keys& k, RunConfig& c) {
   k.number("dt_min", c.dt_min);
   k.integer("max_steps", c.max_steps, 0, std::numeric_limits<long>::max(), "at least 0");
   k.boolean("track_peak_pressure", c.track_peak_pressure);
+  k.boolean("time_bins", c.time_bins);
+  k.boolean("time_step_limiter", c.time_step_limiter);
 }
 
 struct BoxConfig {

@@ -5,7 +5,8 @@
 
 namespace sph::physics {
 
-void apply_damping(Particles& p, const scene::DampingConfig& config) {
+void apply_damping(Particles& p, const scene::DampingConfig& config,
+                   std::span<const std::uint8_t> active) {
   const double k = 1.0 / config.timescale;
   auto a = p.vec(Field::acceleration);
   const auto v = std::as_const(p).vec(Field::velocity);
@@ -14,11 +15,13 @@ void apply_damping(Particles& p, const scene::DampingConfig& config) {
     auto ac = a[c];
     const auto vc = v[c];
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) ac[i] -= k * vc[i];
+    for (std::size_t i = 0; i < n; ++i)
+      if (active.empty() || active[i]) ac[i] -= k * vc[i];
   }
   if (config.hold_internal_energy && p.has(Field::internal_energy_rate)) {
     auto du = p.real(Field::internal_energy_rate);
-    std::fill(du.begin(), du.end(), 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (active.empty() || active[i]) du[i] = 0.0;
   }
 }
 

@@ -1,13 +1,17 @@
 #pragma once
 // Velocity damping for settling bodies (icgen body --relax): dv/dt -= v / timescale, and
 // optionally du/dt = 0 so that viscous heating does not puff a settling body up (issue 6).
+#include <cstdint>
+#include <span>
+
 #include "sph/core/particles.hpp"
 #include "sph/scene/scene.hpp"
 
 namespace sph::physics {
 
 /// Adds -v/timescale to acceleration; with hold_internal_energy sets internal_energy_rate to 0
-/// (when the particles carry it).
-void apply_damping(Particles& p, const scene::DampingConfig& config);
+/// (when the particles carry it). `active` (empty: all): only these particles.
+void apply_damping(Particles& p, const scene::DampingConfig& config,
+                   std::span<const std::uint8_t> active = {});
 
 }  // namespace sph::physics

@@ -37,7 +37,8 @@ SelfGravity::SelfGravity(const scene::GravityConfig& g,
 }
 
 gravity::GravityResult SelfGravity::apply(Particles& p, ConstVec3Span previous_acc,
-                                          tree::Octree* tree) {
+                                          tree::Octree* tree,
+                                          std::span<const std::uint8_t> active) {
   const std::size_t n = p.size();
   for (auto* g : {&ax_, &ay_, &az_}) g->assign(n, 0.0);
   const Particles& cp = p;
@@ -51,10 +52,10 @@ gravity::GravityResult SelfGravity::apply(Particles& p, ConstVec3Span previous_a
     grad_h.kernel = kernel_;
     grad_h.dimension = dimension_;
   }
-  const gravity::GravityResult result =
-      gravity::compute_gravity(cp.vec(Field::position), cp.real(Field::mass), h, solver_,
-                               Vec3Span{ax_, ay_, az_}, p.real(Field::potential), previous_acc,
-                               grad_h, solver_.mode == gravity::GravityMode::tree ? tree : nullptr);
+  const gravity::GravityResult result = gravity::compute_gravity(
+      cp.vec(Field::position), cp.real(Field::mass), h, solver_, Vec3Span{ax_, ay_, az_},
+      p.real(Field::potential), previous_acc, grad_h,
+      solver_.mode == gravity::GravityMode::tree ? tree : nullptr, active);
   auto a = p.vec(Field::acceleration);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -62,8 +63,14 @@ gravity::GravityResult SelfGravity::apply(Particles& p, ConstVec3Span previous_a
     a.y[i] += ay_[i];
     a.z[i] += az_[i];
   }
-  time_step_ =
-      gravity::gravity_time_step(ConstVec3Span{ax_, ay_, az_}, h, solver_, time_step_factor_);
+  if (active.empty()) {
+    time_step_ =
+        gravity::gravity_time_step(ConstVec3Span{ax_, ay_, az_}, h, solver_, time_step_factor_);
+  } else {
+    particle_steps_.resize(n);
+    gravity::gravity_time_steps(ConstVec3Span{ax_, ay_, az_}, h, solver_, time_step_factor_,
+                                particle_steps_, active);
+  }
   return result;
 }
 

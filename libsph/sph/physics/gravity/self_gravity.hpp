@@ -22,10 +22,16 @@ class SelfGravity {
 
   /// Adds gravity to acceleration and sets potential. `previous_acc` (optional) feeds the
   /// relative opening criterion; `tree` (optional) is the step's octree over the positions.
-  gravity::GravityResult apply(Particles& p, ConstVec3Span previous_acc, tree::Octree* tree);
+  /// `active` (empty: all): only these particles are sinks (individual time steps); the
+  /// others keep their acceleration and potential.
+  gravity::GravityResult apply(Particles& p, ConstVec3Span previous_acc, tree::Octree* tree,
+                               std::span<const std::uint8_t> active = {});
 
   /// The gravity criterion of the last apply() (infinity before the first).
   double time_step() const { return time_step_; }
+  /// The same criterion per particle (individual time steps), set for the last apply()'s
+  /// active particles, in the particles' order of that call.
+  std::span<const double> particle_time_steps() const { return particle_steps_; }
   /// A checkpoint's value, so that a resumed run takes the same first step.
   void restore_time_step(double dt) { time_step_ = dt; }
   const gravity::GravityConfig& solver() const { return solver_; }
@@ -39,6 +45,7 @@ class SelfGravity {
   int dimension_;
   double time_step_;
   std::vector<double> ax_, ay_, az_;  // scratch: this step's gravity alone
+  std::vector<double> particle_steps_;
 };
 
 }  // namespace sph::physics

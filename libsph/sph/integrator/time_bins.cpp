@@ -1,0 +1,211 @@
+#include "sph/integrator/time_bins.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <bit>
+
+#include "sph/tree/compact.hpp"
+
+namespace sph::integrator {
+namespace {
+
+// The bin of a step of `length` ticks: floor(log2 length) (a step cut by the limiter need not
+// be a power of two); 0 for an empty step.
+TimeBin bin_of_length(IntegerTime length) {
+  if (length <= 0) return 0;
+  return static_cast<TimeBin>(63 - std::countl_zero(static_cast<std::uint64_t>(length)));
+}
+
+// For every active i, f(i, neighbours): the j != i within max(H_i, H_j) of it (minimum
+// image), from one walk per group that holds an active particle; groups from OpenMP threads,
+// so f may write to i only, or to j atomically.
+template <class F>
+void for_each_active_particle(const Particles& p, std::span<const std::uint8_t> active,
+                              const tree::NeighbourSearch& search, F&& f) {
+  const auto x = p.vec(Field::position);
+  const tree::Boundary& b = search.boundary();
+  const auto ng = static_cast<std::int64_t>(search.group_count());
+#pragma omp parallel
+  {
+    std::vector<std::uint32_t> cand, stack, near;
+    std::vector<double> cx, cy, cz, cH;
+    std::vector<double> inside;
+    std::vector<std::uint32_t> keep;
+#pragma omp for schedule(dynamic, 8)
+    for (std::int64_t g = 0; g < ng; ++g) {
+      const tree::Node& grp = search.group(static_cast<std::size_t>(g));
+      bool any = false;
+      for (std::uint32_t i = grp.first; i < grp.last && !any; ++i) any = active[i] != 0;
+      if (!any) continue;
+      search.candidates(static_cast<std::size_t>(g), tree::NeighbourMode::symmetric, cand, stack);
+      const std::size_t nc = cand.size();
+      cx.resize(nc), cy.resize(nc), cz.resize(nc), cH.resize(nc);
+      for (std::size_t k = 0; k < nc; ++k) {
+        cx[k] = x.x[cand[k]], cy[k] = x.y[cand[k]], cz[k] = x.z[cand[k]];
+        cH[k] = search.support(cand[k]);
+      }
+      const bool px = b.periodic[0], py = b.periodic[1], pz = b.periodic[2];
+      const double Lx = b.length[0], Ly = b.length[1], Lz = b.length[2];
+      inside.resize(nc);
+      for (std::uint32_t i = grp.first; i < grp.last; ++i) {
+        if (!active[i]) continue;
+        const double Hi = search.support(i), xi = x.x[i], yi = x.y[i], zi = x.z[i];
+        // Branch-free, so that it vectorises; then the few inside are collected.
+        for (std::size_t k = 0; k < nc; ++k) {
+          const double dx = tree::wrap_separation(cx[k] - xi, px, Lx);
+          const double dy = tree::wrap_separation(cy[k] - yi, py, Ly);
+          const double dz = tree::wrap_separation(cz[k] - zi, pz, Lz);
+          const double H = std::max(Hi, cH[k]);
+          const double r2 = dx * dx + dy * dy + dz * dz;
+          inside[k] = r2 < H * H ? r2 : -1.0;
+        }
+        keep.resize(nc + tree::compact_slack);
+        const std::size_t nk = tree::compact_between(
+            inside.data(), nc, -0.5, std::numeric_limits<double>::infinity(), keep.data());
+        near.clear();
+        for (std::size_t t = 0; t < nk; ++t)
+          if (cand[keep[t]] != i) near.push_back(cand[keep[t]]);
+        f(i, std::span<const std::uint32_t>(near));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void TimeBins::start_interval(Particles& p, double t_begin, double t_end) {
+  timeline_ = Timeline(t_begin, t_end);
+  now_ = 0;
+  p.require(Field::step_begin);
+  p.require(Field::step_end);
+  auto b = p.integer(Field::step_begin);
+  auto e = p.integer(Field::step_end);
+  std::fill(b.begin(), b.end(), 0);
+  std::fill(e.begin(), e.end(), 0);
+}
+
+void TimeBins::restore(double t_begin, double t_end, IntegerTime now) {
+  timeline_ = Timeline(t_begin, t_end);
+  now_ = now;
+}
+
+IntegerTime TimeBins::next_end(const Particles& p) const {
+  const auto e = p.integer(Field::step_end);
+  IntegerTime next = max_ticks;
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static) reduction(min : next)
+  for (std::size_t i = 0; i < n; ++i) next = std::min(next, e[i]);
+  return next;
+}
+
+void TimeBins::prediction_offsets(const Particles& p, std::vector<double>& out) const {
+  const auto b = p.integer(Field::step_begin);
+  const auto e = p.integer(Field::step_end);
+  const double t = time();
+  out.resize(p.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double tb = timeline_.time(b[i]);
+    // (t - t_b) - dt/2: exactly dt/2 when the step ends now (t = t_e), as the closing kick.
+    out[i] = (t - tb) - 0.5 * (timeline_.time(e[i]) - tb);
+  }
+}
+
+void TimeBins::half_steps(const Particles& p, std::vector<double>& out) const {
+  const auto b = p.integer(Field::step_begin);
+  const auto e = p.integer(Field::step_end);
+  out.resize(p.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double tb = timeline_.time(b[i]);
+    out[i] = 0.5 * (timeline_.time(e[i]) - tb);
+  }
+}
+
+void TimeBins::inactive(const Particles& p, std::vector<std::uint8_t>& out) const {
+  const auto e = p.integer(Field::step_end);
+  out.resize(p.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < p.size(); ++i) out[i] = e[i] != now_ ? 1 : 0;
+}
+
+TimeBins::NewSteps TimeBins::begin_steps(Particles& p, std::span<const std::uint8_t> active,
+                                         std::span<const double> wanted,
+                                         const tree::NeighbourSearch* search,
+                                         std::vector<double>& opening_half,
+                                         std::vector<double>& correction_half,
+                                         std::vector<std::uint8_t>& woken) const {
+  const std::size_t n = p.size();
+  auto begin = p.integer(Field::step_begin);
+  auto end = p.integer(Field::step_end);
+  NewSteps result;
+  // The bin each particle holds, or (active) wants.
+  std::vector<TimeBin> bin(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!active[i]) {
+      bin[i] = bin_of_length(end[i] - begin[i]);
+      continue;
+    }
+    const TimeBin b = timeline_.bin_for(wanted[i]);
+    if (b < 0 && result.collapsed == NewSteps{}.collapsed) result.collapsed = i;
+    bin[i] = std::max<TimeBin>(b, 0);
+  }
+  // Limited by the neighbours (Saitoh & Makino 2009) and aligned with the timeline.
+  std::vector<TimeBin> next(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (active[i]) next[i] = Timeline::next_bin(bin[i], now_);
+  std::vector<TimeBin> wake(n, static_cast<TimeBin>(max_bin));
+  if (search != nullptr) {
+    // One walk: the limit of i from its neighbours' bins (an active neighbour's wanted one,
+    // so that the order of the threads does not matter), then, waking (Durier & Dalla Vecchia
+    // 2012), the smallest new bin + 2 among each inactive particle's active neighbours, an
+    // exact minimum whatever the order.
+    for_each_active_particle(p, active, *search, [&](std::uint32_t i, auto near) {
+      TimeBin smallest = static_cast<TimeBin>(max_bin);
+      for (const std::uint32_t j : near) smallest = std::min(smallest, bin[j]);
+      next[i] = Timeline::next_bin(Timeline::limited_bin(bin[i], smallest), now_);
+      const auto limit = static_cast<TimeBin>(std::min<int>(max_bin, next[i] + 2));
+      for (const std::uint32_t j : near) {
+        if (active[j] || bin[j] <= limit) continue;
+        std::atomic_ref<TimeBin> w(wake[j]);
+        TimeBin seen = w.load(std::memory_order_relaxed);
+        while (limit < seen && !w.compare_exchange_weak(seen, limit, std::memory_order_relaxed)) {
+        }
+      }
+    });
+  }
+  opening_half.assign(n, 0.0);
+  correction_half.assign(n, 0.0);
+  woken.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double tb = timeline_.time(begin[i]);
+    if (active[i]) {
+      begin[i] = now_;
+      end[i] = now_ + Timeline::ticks(next[i]);
+      opening_half[i] = 0.5 * (timeline_.time(end[i]) - timeline_.time(begin[i]));
+    } else if (wake[i] < bin[i]) {
+      // The next end of a step of bin wake[i] after now: a multiple of its ticks, so the
+      // particle may start any bin up to wake[i] there; before the old end, which is a
+      // multiple of a larger power of two.
+      const IntegerTime w = Timeline::ticks(wake[i]);
+      const IntegerTime cut = (now_ / w + 1) * w;
+      if (cut >= end[i]) continue;
+      correction_half[i] = 0.5 * (timeline_.time(cut) - tb) - 0.5 * (timeline_.time(end[i]) - tb);
+      end[i] = cut;
+      woken[i] = 1;
+      ++result.woken;
+    }
+  }
+  return result;
+}
+
+std::array<long, max_bin + 1> TimeBins::histogram(const Particles& p) const {
+  std::array<long, max_bin + 1> h{};
+  const auto b = p.integer(Field::step_begin);
+  const auto e = p.integer(Field::step_end);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (e[i] > b[i]) ++h[static_cast<std::size_t>(bin_of_length(e[i] - b[i]))];
+  return h;
+}
+
+}  // namespace sph::integrator
