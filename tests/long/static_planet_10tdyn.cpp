@@ -28,4 +28,9 @@ TEST(StaticPlanetLong, InterfaceEstimateRelaxedMarsStaysStillForTenDynamicalTime
   run_static_planet(5000, 8.0, 10.0, sph::scene::DensityEstimate::interface);
 }
 
+// With individual time steps (issue 20): the same body, the same criteria.
+TEST(StaticPlanetLong, InterfaceEstimateRelaxedMarsStaysStillForTenDynamicalTimesWithTimeBins) {
+  run_static_planet(5000, 8.0, 10.0, sph::scene::DensityEstimate::interface, true);
+}
+
 }  // namespace

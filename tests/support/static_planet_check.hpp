@@ -139,7 +139,7 @@ inline void check_against_profile(const Particles& body, const icgen::Profile& p
 }
 
 inline void run_static_planet(std::size_t particles, double relax_time, double duration,
-                              scene::DensityEstimate estimate) {
+                              scene::DensityEstimate estimate, bool time_bins = false) {
   using namespace sph::icgen;
   const Profile& p = sph::test::mars_profile();
   const BodyLayout layout = plan_body_shells(p, particles);
@@ -179,6 +179,7 @@ inline void run_static_planet(std::size_t particles, double relax_time, double d
   StaticOptions so;
   so.duration = duration;
   so.density_estimate = estimate;
+  so.time_bins = time_bins;
   const StaticReport sr = evolve_static(body, p, so);
   const double s_core = std::cbrt(layout.layer_particle_mass[0] / p.at(p.layer_radii[0], 0).rho);
   std::printf(

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -24,6 +25,7 @@
 #include "sph/integrator/simulation.hpp"
 #include "sph/integrator/time_step.hpp"
 #include "sph/scene/scene.hpp"
+#include "support/diagnostics_columns.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
@@ -50,14 +52,21 @@ alpha_u = 1.0
 gamma = 1.4
 )";
 
-sph::io::Snapshot ic() {
+// 1000 particles; with time bins 4096, so that the cold gas lies several kernel supports
+// from the blast and the limiter lets it take longer steps.
+sph::io::Snapshot ic(bool bins = false) {
   sph::icgen::SedovSpec spec;
-  spec.n_side = 10;  // 1000 particles
+  spec.n_side = bins ? 16 : 10;
   return sph::icgen::make_sedov(spec);
 }
 
-sph::scene::Scene scene_in(const sph::test::TempDir& dir, const std::string& out) {
-  sph::scene::Scene s = sph::scene::parse_scene(kScene, "repro.toml", dir.path().string());
+// With time bins (issue 20) the blast's steps are capped 4 times higher: the particles then
+// spread over several bins, and the limiter wakes the cold gas ahead of the blast.
+sph::scene::Scene scene_in(const sph::test::TempDir& dir, const std::string& out,
+                           bool bins = false) {
+  std::string text = kScene;
+  if (bins) text.replace(text.find("dt_max = 0.0005\n"), 16, "dt_max = 0.002\ntime_bins = true\n");
+  sph::scene::Scene s = sph::scene::parse_scene(text, "repro.toml", dir.path().string());
   s.run.output_dir = dir.file(out);
   return s;
 }
@@ -85,34 +94,48 @@ void expect_identical(const sph::io::Snapshot& a, const sph::io::Snapshot& b) {
   }
 }
 
-TEST(HydroReproducibility, OneAndTwoThreadsGiveIdenticalSnapshots) {
+void expect_thread_count_independent(bool bins) {
   sph::test::TempDir dir;
   sph::integrator::RunOptions opt;
   opt.progress = false;
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
-  const auto s1 = scene_in(dir, "one");
-  sph::integrator::run_scene(s1, ic(), opt);
+  const auto s1 = scene_in(dir, "one", bins);
+  sph::integrator::run_scene(s1, ic(bins), opt);
   omp_set_num_threads(2);
-  const auto s2 = scene_in(dir, "two");
-  sph::integrator::run_scene(s2, ic(), opt);
+  const auto s2 = scene_in(dir, "two", bins);
+  sph::integrator::run_scene(s2, ic(bins), opt);
   omp_set_num_threads(saved);
   expect_identical(sph::icgen::last_snapshot(s1.run.output_dir),
                    sph::icgen::last_snapshot(s2.run.output_dir));
 }
 
-TEST(HydroReproducibility, ResumedRunRepeatsUninterruptedRun) {
+TEST(HydroReproducibility, OneAndTwoThreadsGiveIdenticalSnapshots) {
+  expect_thread_count_independent(false);
+}
+
+TEST(HydroReproducibility, OneAndTwoThreadsGiveIdenticalSnapshotsWithTimeBins) {
+  expect_thread_count_independent(true);
+}
+
+void expect_resume_repeats(bool bins) {
   sph::test::TempDir dir;
   sph::integrator::RunOptions opt;
   opt.progress = false;
-  const auto whole = scene_in(dir, "whole");
-  const auto full = sph::integrator::run_scene(whole, ic(), opt);
+  const auto whole = scene_in(dir, "whole", bins);
+  const auto full = sph::integrator::run_scene(whole, ic(bins), opt);
   ASSERT_GT(full.steps, 6);
+  if (bins) {
+    // The bins are mixed (else the test would not test them): some steps update only some.
+    const auto d = sph::test::read_diagnostics(whole.run.output_dir + "/diagnostics.tsv");
+    const double n = static_cast<double>(ic(bins).particles.size());
+    EXPECT_LT(*std::min_element(d.at("active").begin(), d.at("active").end()), n);
+  }
   // First part: checkpoint after every step (1e-9 wall seconds), stop half-way by step count.
-  auto part = scene_in(dir, "parts");
+  auto part = scene_in(dir, "parts", bins);
   part.run.checkpoint_every = 1e-9;
   part.run.max_steps = full.steps / 2;
-  const auto first = sph::integrator::run_scene(part, ic(), opt);
+  const auto first = sph::integrator::run_scene(part, ic(bins), opt);
   EXPECT_EQ(first.steps, full.steps / 2);
   EXPECT_LT(first.time, whole.run.t_end);
   // Second part: resume from the checkpoint without the step limit.
@@ -126,6 +149,14 @@ TEST(HydroReproducibility, ResumedRunRepeatsUninterruptedRun) {
   // The middle snapshot (t = 0.005) too: it may fall in either part.
   expect_identical(sph::io::read_snapshot(whole.run.output_dir + "/snapshot_0001.h5"),
                    sph::io::read_snapshot(part.run.output_dir + "/snapshot_0001.h5"));
+}
+
+TEST(HydroReproducibility, ResumedRunRepeatsUninterruptedRun) {
+  expect_resume_repeats(false);
+}
+
+TEST(HydroReproducibility, ResumedRunRepeatsUninterruptedRunWithTimeBins) {
+  expect_resume_repeats(true);
 }
 
 const char* kPlanetScene = R"([run]
@@ -165,13 +196,14 @@ sph::io::Snapshot planet() {
   return s;
 }
 
-TEST(HydroReproducibility, ResumedPlanetRunWithGravityDampingInterfaceRepeats) {
+void expect_planet_resume_repeats(bool bins) {
   sph::test::TempDir dir;
   sph::integrator::RunOptions opt;
   opt.progress = false;
   auto planet_scene = [&](const std::string& out) {
     sph::scene::Scene s = sph::scene::parse_scene(kPlanetScene, "planet.toml", dir.path().string());
     s.run.output_dir = dir.file(out);
+    s.run.time_bins = bins;
     return s;
   };
   const sph::io::Snapshot ic = planet();
@@ -191,14 +223,22 @@ TEST(HydroReproducibility, ResumedPlanetRunWithGravityDampingInterfaceRepeats) {
   const auto second = sph::integrator::resume_scene(part, ropt);
   EXPECT_EQ(second.steps, full.steps);
   // The resumed part's steps are set by the gravity criterion (else its carried-over value
-  // would not be tested).
-  EXPECT_GT(second.steps_limited_by[gravity], 0);
+  // would not be tested); with bins each particle's own gravity criterion sets its bin.
+  if (!bins) EXPECT_GT(second.steps_limited_by[gravity], 0);
   expect_identical(sph::icgen::last_snapshot(whole.run.output_dir),
                    sph::icgen::last_snapshot(part.run.output_dir));
   expect_identical(sph::io::read_snapshot(whole.run.output_dir + "/snapshot_0001.h5"),
                    sph::io::read_snapshot(part.run.output_dir + "/snapshot_0001.h5"));
   // The conservation record continues unchanged: the diagnostics' last rows agree.
   EXPECT_EQ(full.energy_drift, second.energy_drift);
+}
+
+TEST(HydroReproducibility, ResumedPlanetRunWithGravityDampingInterfaceRepeats) {
+  expect_planet_resume_repeats(false);
+}
+
+TEST(HydroReproducibility, ResumedPlanetRunWithGravityDampingInterfaceRepeatsWithTimeBins) {
+  expect_planet_resume_repeats(true);
 }
 
 }  // namespace

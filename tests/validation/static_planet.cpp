@@ -28,4 +28,9 @@ TEST(StaticPlanet, InterfaceEstimateRelaxedMarsStaysStillForTwoDynamicalTimes) {
   run_static_planet(2000, 6.0, 2.0, sph::scene::DensityEstimate::interface);
 }
 
+// With individual time steps (issue 20): the same body, the same criteria.
+TEST(StaticPlanet, InterfaceEstimateRelaxedMarsStaysStillWithTimeBins) {
+  run_static_planet(2000, 6.0, 2.0, sph::scene::DensityEstimate::interface, true);
+}
+
 }  // namespace

@@ -106,9 +106,10 @@ StaticReport evolve_static(const Particles& body, const Profile& profile, const 
 
   const BodySceneSpec spec = body_scene_spec(o, "static planet (built-in scene)",
                                              o.duration * rep.t_dyn, o.snapshot_every * rep.t_dyn);
+  scene::Scene scene = body_scene(spec);
+  scene.run.time_bins = o.time_bins;
   rep.steps = run_body_scene(
-      body_scene(spec), body, profile, o.progress, "static planet", o.work_dir,
-      [&](const io::Snapshot& s) {
+      scene, body, profile, o.progress, "static planet", o.work_dir, [&](const io::Snapshot& s) {
         StaticSample x = static_sample(s.particles, profile, rep.r90_initial);
         x.time = s.header.time / rep.t_dyn;
         rep.samples.push_back(x);

@@ -23,16 +23,17 @@ struct StaticOptions {
   double eta = 1.487, cfl = 0.2, av_alpha = 1.0, av_beta = 2.0, opening_angle = 0.5;
   /// [hydro] density_estimate: use the one the body was relaxed with (relax.hpp).
   scene::DensityEstimate density_estimate = scene::DensityEstimate::interface;
+  bool time_bins = false;  ///< [run] time_bins: each particle on its own step
   bool progress = false;
   std::string work_dir;  ///< empty: a temporary folder, removed afterwards
 };
 
 struct StaticSample {
-  double time = 0;         ///< t_dyn
+  double time = 0;  ///< t_dyn
   double rms_over_vesc = 0;
-  double r90_ratio = 1;    ///< r90(t) / r90(0)
-  double inner_beyond = 0; ///< m: max r of inner-layer material minus r_b
-  double outer_inside = 0; ///< m: r_b minus min r of outer-layer material
+  double r90_ratio = 1;     ///< r90(t) / r90(0)
+  double inner_beyond = 0;  ///< m: max r of inner-layer material minus r_b
+  double outer_inside = 0;  ///< m: r_b minus min r of outer-layer material
 };
 
 struct StaticReport {

@@ -25,6 +25,7 @@
 #include "sph/integrator/step_recipe.hpp"
 #include "sph/integrator/time_bins.hpp"
 #include "sph/integrator/time_step.hpp"
+#include "sph/kernels/kernel_type.hpp"
 #include "sph/physics/hydro/prediction.hpp"
 
 namespace sph::integrator {
@@ -284,10 +285,14 @@ class Simulation {
       if (mask_[i] && (shortest == p_.size() || !(wanted_[i] >= wanted_[shortest]))) shortest = i;
     if (shortest < p_.size() && !(wanted_[shortest] >= dt_floor()))
       fail(collapse_message(wanted_[shortest], dt_floor(), shortest));
-    const TimeBins::NewSteps steps = bins_.begin_steps(
-        p_, mask_, wanted_,
-        scene_.hydro && scene_.run.time_step_limiter ? &recipe_.search() : nullptr, opening_,
-        correction_, woken_);
+    TimeBins::Limiter limiter;
+    if (scene_.hydro && scene_.run.time_step_limiter) {
+      limiter.search = &recipe_.search();
+      limiter.courant =
+          2 * scene_.hydro->cfl * kernels::kernel_gamma(scene_.hydro->kernel, scene_.run.dimension);
+    }
+    const TimeBins::NewSteps steps =
+        bins_.begin_steps(p_, mask_, wanted_, limiter, opening_, correction_, woken_);
     if (steps.collapsed != TimeBins::NewSteps{}.collapsed)
       fail(collapse_message(wanted_[steps.collapsed], bins_.timeline().time_base(),
                             steps.collapsed));

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <cmath>
 
+#include "sph/physics/hydro/pair_terms.hpp"
 #include "sph/tree/compact.hpp"
 
 namespace sph::integrator {
@@ -130,8 +132,7 @@ void TimeBins::inactive(const Particles& p, std::vector<std::uint8_t>& out) cons
 }
 
 TimeBins::NewSteps TimeBins::begin_steps(Particles& p, std::span<const std::uint8_t> active,
-                                         std::span<const double> wanted,
-                                         const tree::NeighbourSearch* search,
+                                         std::span<const double> wanted, const Limiter& limiter,
                                          std::vector<double>& opening_half,
                                          std::vector<double>& correction_half,
                                          std::vector<std::uint8_t>& woken) const {
@@ -155,21 +156,42 @@ TimeBins::NewSteps TimeBins::begin_steps(Particles& p, std::span<const std::uint
   for (std::size_t i = 0; i < n; ++i)
     if (active[i]) next[i] = Timeline::next_bin(bin[i], now_);
   std::vector<TimeBin> wake(n, static_cast<TimeBin>(max_bin));
-  if (search != nullptr) {
+  if (limiter.search != nullptr) {
+    const auto x = p.vec(Field::position);
+    const auto v = p.vec(Field::velocity);
+    const auto c = p.real(Field::sound_speed);
+    const auto h = p.real(Field::smoothing_length);
+    const tree::Boundary& b = limiter.search->boundary();
     // One walk: the limit of i from its neighbours' bins (an active neighbour's wanted one,
-    // so that the order of the threads does not matter), then, waking (Durier & Dalla Vecchia
-    // 2012), the smallest new bin + 2 among each inactive particle's active neighbours, an
-    // exact minimum whatever the order.
-    for_each_active_particle(p, active, *search, [&](std::uint32_t i, auto near) {
+    // so that the order of the threads does not matter), then waking (Durier & Dalla Vecchia
+    // 2012): an inactive neighbour whose bin exceeds i's new one + 2, or its own CFL bin with
+    // the pair's signal velocity, ends its step with i's next one, the earliest time at which
+    // it can get its force (the smallest such bin over its active neighbours: an exact
+    // minimum whatever the order).
+    for_each_active_particle(p, active, *limiter.search, [&](std::uint32_t i, auto near) {
       TimeBin smallest = static_cast<TimeBin>(max_bin);
       for (const std::uint32_t j : near) smallest = std::min(smallest, bin[j]);
       next[i] = Timeline::next_bin(Timeline::limited_bin(bin[i], smallest), now_);
-      const auto limit = static_cast<TimeBin>(std::min<int>(max_bin, next[i] + 2));
+      const auto limit_i = static_cast<TimeBin>(std::min<int>(max_bin, next[i] + 2));
       for (const std::uint32_t j : near) {
-        if (active[j] || bin[j] <= limit) continue;
+        if (active[j]) continue;
+        TimeBin limit = limit_i;
+        if (limiter.courant > 0) {
+          // The pair's signal velocity seen from j (pair_terms.hpp): j's CFL step with it.
+          const double dx = b.min_image(x.x[i] - x.x[j], 0), dy = b.min_image(x.y[i] - x.y[j], 1),
+                       dz = b.min_image(x.z[i] - x.z[j], 2);
+          const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+          const double vr =
+              dx * (v.x[i] - v.x[j]) + dy * (v.y[i] - v.y[j]) + dz * (v.z[i] - v.z[j]);
+          const double sig = physics::signal_velocity(c[i], c[j], r > 0 ? vr / r : 0.0);
+          const TimeBin cfl_bin = timeline_.bin_for(limiter.courant * h[j] / sig);
+          limit = std::min(limit, std::max<TimeBin>(cfl_bin, 0));
+        }
+        if (bin[j] <= limit) continue;
         std::atomic_ref<TimeBin> w(wake[j]);
         TimeBin seen = w.load(std::memory_order_relaxed);
-        while (limit < seen && !w.compare_exchange_weak(seen, limit, std::memory_order_relaxed)) {
+        while (next[i] < seen &&
+               !w.compare_exchange_weak(seen, next[i], std::memory_order_relaxed)) {
         }
       }
     });
@@ -190,7 +212,15 @@ TimeBins::NewSteps TimeBins::begin_steps(Particles& p, std::span<const std::uint
       const IntegerTime w = Timeline::ticks(wake[i]);
       const IntegerTime cut = (now_ / w + 1) * w;
       if (cut >= end[i]) continue;
-      correction_half[i] = 0.5 * (timeline_.time(cut) - tb) - 0.5 * (timeline_.time(end[i]) - tb);
+      // SWIFT's synchronisation (Durier & Dalla Vecchia 2012, sec. 3): the step is ended now
+      // with the rates it began with (all it knows), and a new one begins, to the cut, whose
+      // opening kick also uses them: q_half = q_b + r (t - t_b) + r dt_new/2 in place of
+      // q_b + r dt_old/2. The rates at the cut then act over dt_new/2 only, not over half the
+      // long step they did not act on.
+      const double t = timeline_.time(now_);
+      const double dt_new = timeline_.time(cut) - t, dt_old = timeline_.time(end[i]) - tb;
+      correction_half[i] = (t - tb) + 0.5 * dt_new - 0.5 * dt_old;
+      begin[i] = now_;
       end[i] = cut;
       woken[i] = 1;
       ++result.woken;

@@ -51,14 +51,23 @@ class TimeBins {
     /// An active particle whose wanted step is below one tick of the timeline, or npos.
     std::size_t collapsed = std::numeric_limits<std::size_t>::max();
   };
+  /// The time-step limiter's inputs.
+  struct Limiter {
+    /// The step's neighbour search (supports H = gamma h); null: no limiter.
+    const tree::NeighbourSearch* search = nullptr;
+    /// 2 cfl gamma_K (time_step.hpp): an inactive neighbour j is also woken when its CFL
+    /// step with the signal velocity of its pair with an active particle,
+    /// courant h_j / v_sig,ij, falls below its step's bin (0: not used).
+    double courant = 0;
+  };
   /// New steps for the particles marked in `active` (whose step ended now), from their
-  /// wanted steps `wanted` (s; infinity: the rest of the interval). With `search` (the step's
-  /// neighbour search, supports H = gamma h), the limiter: an active particle's bin is at
-  /// most its neighbours' smallest + 2, and an inactive neighbour whose bin exceeds an active
-  /// particle's new bin + 2 is woken. Sets `opening_half` (dt_new/2 of the active ones),
+  /// wanted steps `wanted` (s; infinity: the rest of the interval). With a limiter: an
+  /// active particle's bin is at most its neighbours' smallest + 2, and an inactive
+  /// neighbour whose bin exceeds an active particle's new bin + 2 (or its own CFL bin with
+  /// the pair's signal velocity) is woken. Sets `opening_half` (dt_new/2 of the active ones),
   /// `correction_half` ((dt_new - dt_old)/2 of the woken ones) and `woken`.
   NewSteps begin_steps(Particles& p, std::span<const std::uint8_t> active,
-                       std::span<const double> wanted, const tree::NeighbourSearch* search,
+                       std::span<const double> wanted, const Limiter& limiter,
                        std::vector<double>& opening_half, std::vector<double>& correction_half,
                        std::vector<std::uint8_t>& woken) const;
 
