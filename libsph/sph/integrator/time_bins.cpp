@@ -151,10 +151,19 @@ TimeBins::NewSteps TimeBins::begin_steps(Particles& p, std::span<const std::uint
     if (b < 0 && result.collapsed == NewSteps{}.collapsed) result.collapsed = i;
     bin[i] = std::max<TimeBin>(b, 0);
   }
-  // Limited by the neighbours (Saitoh & Makino 2009) and aligned with the timeline.
+  // Limited by the neighbours (Saitoh & Makino 2009) and aligned with the timeline. Only a
+  // particle whose bin changes needs its neighbours: one that keeps its bin met the limit
+  // when it took it, and its neighbours have met it since (a neighbour whose bin fell woke
+  // it), so it neither grows beyond them nor shrinks below them. Skipping the walk for it
+  // is what keeps the limiter's cost at a fraction of the force loop's.
   std::vector<TimeBin> next(n, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    if (active[i]) next[i] = Timeline::next_bin(bin[i], now_);
+  std::vector<std::uint8_t> changing(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!active[i]) continue;
+    next[i] = Timeline::next_bin(bin[i], now_);
+    const IntegerTime length = end[i] - begin[i];
+    changing[i] = length <= 0 || next[i] != bin_of_length(length) ? 1 : 0;
+  }
   std::vector<TimeBin> wake(n, static_cast<TimeBin>(max_bin));
   if (limiter.search != nullptr) {
     const auto x = p.vec(Field::position);
@@ -168,7 +177,7 @@ TimeBins::NewSteps TimeBins::begin_steps(Particles& p, std::span<const std::uint
     // the pair's signal velocity, ends its step with i's next one, the earliest time at which
     // it can get its force (the smallest such bin over its active neighbours: an exact
     // minimum whatever the order).
-    for_each_active_particle(p, active, *limiter.search, [&](std::uint32_t i, auto near) {
+    for_each_active_particle(p, changing, *limiter.search, [&](std::uint32_t i, auto near) {
       TimeBin smallest = static_cast<TimeBin>(max_bin);
       for (const std::uint32_t j : near) smallest = std::min(smallest, bin[j]);
       next[i] = Timeline::next_bin(Timeline::limited_bin(bin[i], smallest), now_);
