@@ -41,7 +41,7 @@ import numpy as np
 
 import exact
 
-FIELDS = ["case", "particles", "kernel", "n_ngb", "cfl", "opening_angle", "error_name",
+FIELDS = ["case", "particles", "kernel", "n_ngb", "cfl", "opening_angle", "time_bins", "error_name",
           "error_value", "wall_s", "cpu_s", "particle_steps", "updates_per_s", "status", "note"]
 
 # kernel support H = gamma_K h (Dehnen & Aly 2012), libsph/sph/kernels/kernel_shapes.hpp
@@ -147,7 +147,14 @@ class Study:
             return d, n, wall, cpu, 0, f"sphrun rc {rc}: " + self.tail(text)
         diag = self.diagnostics(d)
         steps = int(diag["step"][-1]) if "step" in diag else len(diag["time"]) - 1
+        if "active" in diag:  # particle-updates: with time bins fewer than n per step
+            return d, n, wall, cpu, int(np.sum(diag["active"][1:])), None
         return d, n, wall, cpu, n * steps, None
+
+    @staticmethod
+    def with_bins(ladder, bins):
+        """The ladder's runs with one global step, then the `bins` entries with time bins."""
+        return [(r, False) for r in ladder] + [(r, True) for r in bins]
 
     # --- cases ----------------------------------------------------------------------------
     def sod1d(self):
@@ -161,15 +168,19 @@ class Study:
             ladder = [(n, k, ngb, 0.2) for n in (225, 450, 900, 1800, 3600, 7200)
                       for k in ("cubic_spline", "wendland_c2") for ngb in (4.28, 6.0)]
             ladder += [(900, k, 4.28, c) for k in ("cubic_spline", "wendland_c2") for c in (0.1, 0.3, 0.4)]
-        for n, k, ngb, cfl in ladder:
+        # With time bins ([run] time_bins, issue 20): what they cost in accuracy, save in time.
+        bins_ladder = [(288, "cubic_spline", 4.28, 0.2)] if self.a.quick else \
+            [(n, "cubic_spline", 4.28, 0.2) for n in (900, 3600)]
+        for (n, k, ngb, cfl), bins in self.with_bins(ladder, bins_ladder):
             eta = eta_for(k, ngb, 1)
-            tag = f"sod1d_{n}_{k}_{ngb}_{cfl}"
+            tag = f"sod1d_{n}_{k}_{ngb}_{cfl}" + ("_bins" if bins else "")
             d, n_real, wall, cpu, ps, err = self.sph(
                 tag, scene, ["sod", "--dimension", "1", "--particles", str(n), "--gamma", str(g),
                              "--eta", f"{eta:.6g}"],
                 [f"hydro.kernel={k}", f"hydro.eta={eta:.6g}", f"hydro.cfl={cfl}",
-                 "run.snapshot_every=0.2"])
+                 "run.snapshot_every=0.2", f"run.time_bins={'true' if bins else 'false'}"])
             base = dict(case="sod1d", particles=n_real or n, kernel=k, n_ngb=ngb, cfl=cfl,
+                        time_bins="on" if bins else "off",
                         opening_angle="", error_name="L1_density", wall_s=wall, cpu_s=cpu,
                         particle_steps=ps, updates_per_s=ps / wall if wall > 0 else 0.0)
             if err:
@@ -195,15 +206,18 @@ class Study:
             ladder += [(9 * c ** 3, "wendland_c2", 100.0, 0.2) for c in (10, 12, 14, 16)]
             ladder += [(9 * 10 ** 3, "wendland_c2", 60.0, 0.2), (9 * 10 ** 3, "wendland_c2", 150.0, 0.2)]
             ladder += [(9 * 10 ** 3, "wendland_c2", 100.0, c) for c in (0.1, 0.3)]
-        for n, k, ngb, cfl in ladder:
+        bins_ladder = [(9 * 10 ** 3, "wendland_c2", 100.0, 0.2)] if self.a.quick else \
+            [(9 * c ** 3, "wendland_c2", 100.0, 0.2) for c in (10, 16)]
+        for (n, k, ngb, cfl), bins in self.with_bins(ladder, bins_ladder):
             eta = eta_for(k, ngb, 3)
-            tag = f"sod3d_{n}_{k}_{ngb}_{cfl}"
+            tag = f"sod3d_{n}_{k}_{ngb}_{cfl}" + ("_bins" if bins else "")
             d, n_real, wall, cpu, ps, err = self.sph(
                 tag, scene, ["sod", "--dimension", "3", "--particles", str(n), "--gamma", f"{g:.17g}",
                              "--eta", f"{eta:.6g}"],
                 [f"hydro.kernel={k}", f"hydro.eta={eta:.6g}", f"hydro.cfl={cfl}",
-                 "run.snapshot_every=0.2"])
+                 "run.snapshot_every=0.2", f"run.time_bins={'true' if bins else 'false'}"])
             base = dict(case="sod3d", particles=n_real or n, kernel=k, n_ngb=ngb, cfl=cfl,
+                        time_bins="on" if bins else "off",
                         opening_angle="", error_name="L1_density_xbins", wall_s=wall, cpu_s=cpu,
                         particle_steps=ps, updates_per_s=ps / wall if wall > 0 else 0.0)
             if err:
@@ -232,14 +246,17 @@ class Study:
             ladder = [(c ** 3, "cubic_spline", 48.0, 0.2) for c in (12, 16, 20, 24, 32)]
             ladder += [(c ** 3, "wendland_c2", 100.0, 0.2) for c in (16, 20, 24, 32)]
             ladder += [(20 ** 3, "cubic_spline", 48.0, c) for c in (0.1, 0.3)]
-        for n, k, ngb, cfl in ladder:
+        bins_ladder = [(16 ** 3, "cubic_spline", 48.0, 0.2)] if self.a.quick else \
+            [(c ** 3, "cubic_spline", 48.0, 0.2) for c in (20, 32)]
+        for (n, k, ngb, cfl), bins in self.with_bins(ladder, bins_ladder):
             eta = eta_for(k, ngb, 3)
-            tag = f"sedov3d_{n}_{k}_{ngb}_{cfl}"
+            tag = f"sedov3d_{n}_{k}_{ngb}_{cfl}" + ("_bins" if bins else "")
             d, n_real, wall, cpu, ps, err = self.sph(
                 tag, scene, ["sedov", "--particles", str(n), "--eta", f"{eta:.6g}"],
                 [f"hydro.kernel={k}", f"hydro.eta={eta:.6g}", f"hydro.cfl={cfl}",
-                 "run.snapshot_every=0.1"])
+                 "run.snapshot_every=0.1", f"run.time_bins={'true' if bins else 'false'}"])
             base = dict(case="sedov3d", particles=n_real or n, kernel=k, n_ngb=ngb, cfl=cfl,
+                        time_bins="on" if bins else "off",
                         opening_angle="", wall_s=wall, cpu_s=cpu, particle_steps=ps,
                         updates_per_s=ps / wall if wall > 0 else 0.0)
             if err:

@@ -38,6 +38,8 @@ def setting(r):
         parts.append(f"ngb {float(r['n_ngb']):.3g}")
     if r["cfl"]:
         parts.append(f"cfl {r['cfl']}")
+    if r.get("time_bins") == "on":
+        parts.append("time bins")
     return ", ".join(parts)
 
 
@@ -98,11 +100,12 @@ def main():
         md.append("")
         md.append(f"![{case} {measure}]({slug(case + '-' + measure)}.png)")
         md.append("")
-        md.append("| N | kernel | N_ngb | CFL | theta | error | wall s | cpu s | particle-steps | updates/s | P |")
-        md.append("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|:-:|")
+        md.append("| N | kernel | N_ngb | CFL | theta | steps | error | wall s | cpu s | particle-updates | updates/s | P |")
+        md.append("|---:|---|---:|---:|---:|---|---:|---:|---:|---:|---:|:-:|")
         for i, r in sorted(enumerate(rs), key=lambda t: (t[1]["kernel"], float(t[1]["particles"]), t[1]["wall"])):
+            steps = "bins" if r.get("time_bins") == "on" else ("global" if r["cfl"] else "")
             md.append(f"| {r['particles']} | {r['kernel']} | {fmt(r['n_ngb'])} | {r['cfl']} | "
-                      f"{r['opening_angle']} | {fmt(r['error_value'])} | {fmt(r['wall_s'])} | "
+                      f"{r['opening_angle']} | {steps} | {fmt(r['error_value'])} | {fmt(r['wall_s'])} | "
                       f"{fmt(r['cpu_s'])} | {fmt(r['particle_steps'])} | {fmt(r['updates_per_s'])} | "
                       f"{'**P**' if i in front else ''} |")
         md.append("")

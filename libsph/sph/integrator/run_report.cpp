@@ -17,12 +17,12 @@ std::string fmt(const char* f, double x) {
 }  // namespace
 
 void print_progress(const std::string& program, double time, double t_start, double t_end,
-                    double wall, long steps_this_run, long step, std::size_t particles) {
+                    double wall, long steps_this_run, long step, double updates) {
   const Progress e = estimate_progress(time, t_start, t_end, wall, steps_this_run);
   std::fprintf(stderr,
                "%s: %5.1f%%  t = %.4g s  step %ld  %.2f steps/s  %.3g updates/s  ETA %.0f s\n",
                program.c_str(), e.percent, time, step, e.steps_per_second,
-               e.steps_per_second * static_cast<double>(particles), e.eta_seconds);
+               wall > 0 ? updates / wall : 0.0, e.eta_seconds);
 }
 
 void print_run_summary(const std::string& program, const RunSummary& s, const PhaseTimer& timer,

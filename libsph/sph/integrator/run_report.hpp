@@ -46,9 +46,9 @@ struct GravityTotals {
   long calls = 0;
 };
 
-/// One progress line on standard error.
+/// One progress line on standard error; `updates`: the particle-updates of this run so far.
 void print_progress(const std::string& program, double time, double t_start, double t_end,
-                    double wall, long steps_this_run, long step, std::size_t particles);
+                    double wall, long steps_this_run, long step, double updates);
 
 /// The closing summary on standard error.
 void print_run_summary(const std::string& program, const RunSummary& s, const PhaseTimer& timer,

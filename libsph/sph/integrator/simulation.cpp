@@ -147,7 +147,7 @@ class Simulation {
       if (options_.progress &&
           std::chrono::duration<double>(clock_type::now() - last_progress).count() >= 5.0) {
         print_progress(options_.program, time_, t_this_run, scene_.run.t_end, wall, steps_this_run,
-                       step_, p_.size());
+                       step_, updates);
         last_progress = clock_type::now();
       }
     }
