@@ -18,7 +18,9 @@ class AtomicOutput {
   const std::string& target() const noexcept { return target_; }
   /// Where to write now.
   const std::string& temporary_path() const noexcept { return temporary_; }
-  /// Rename the temporary over the target (atomic on POSIX within one file system).
+  /// Rename the temporary over the target (atomic on POSIX within one file system). A target
+  /// that exists and is not a regular file (a device such as /dev/stdout or /dev/null, a
+  /// named pipe) is not replaced: the complete output is streamed into it.
   void commit();
 
  private:
