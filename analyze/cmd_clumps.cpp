@@ -39,7 +39,8 @@ sph::app::Subcommand clumps_command("analyze", [](CLI::App& parent) {
       ->check(CLI::IsMember({"tsv", "json"}))
       ->capture_default_str();
   cmd->add_option("--write-ids", o->write_ids,
-                  "write the snapshot with ClumpIDs (1 = largest, 0 = none) to this file");
+                  "write the snapshot with ClumpIDs (1 = largest, 0 = none) to this file")
+      ->check(sph::app::not_standard_output());
   cmd->callback([o] {
     sph::io::ReadOptions read;
     read.required = {sph::Field::position, sph::Field::mass};

@@ -50,7 +50,8 @@ sph::app::Subcommand disk_command("analyze", [](CLI::App& parent) {
       ->capture_default_str();
   cmd->add_option("--write-ids", o->write_ids,
                   "write the snapshot with DiskComponents (0 planet, 1 disk, 2 escaping) to this "
-                  "file, e.g. to colour them in ParaView after analyze vtk");
+                  "file, e.g. to colour them in ParaView after analyze vtk")
+      ->check(sph::app::not_standard_output());
   cmd->callback([o] {
     sph::io::ReadOptions read;
     read.required = {sph::Field::position, sph::Field::velocity, sph::Field::mass,

@@ -59,7 +59,8 @@ sph::app::Subcommand remnants_command("analyze", [](CLI::App& parent) {
   cmd->add_flag("--no-merge", o->no_merge,
                 "keep a remnant that is bound to a larger one as a pair of point masses apart");
   cmd->add_option("--write-ids", o->write_ids,
-                  "write the snapshot with RemnantIDs (1 = largest, 0 = none) to this file");
+                  "write the snapshot with RemnantIDs (1 = largest, 0 = none) to this file")
+      ->check(sph::app::not_standard_output());
   cmd->callback([o] {
     sph::io::ReadOptions read;
     read.required = {sph::Field::position, sph::Field::velocity, sph::Field::mass,

@@ -84,6 +84,22 @@ for args in "remnants run/snapshot_0000.h5 --min-particles -1" \
   grep -q "must be a whole number of at least 1, got" err.txt || fail "analyze $args: $(cat err.txt)"
 done
 
+# --write-ids beside a table on standard output: not "-" and not /dev/stdout, where the
+# snapshot and the table would mix (issue 25, item 10); a file works.
+for target in - /dev/stdout; do
+  for cmd in clumps remnants disk; do
+    set +e
+    "$ANALYZE" $cmd run/snapshot_0000.h5 --write-ids "$target" > mixed.out 2> err.txt
+    rc=$?
+    set -e
+    [ "$rc" -eq 2 ] || fail "analyze $cmd --write-ids $target exited $rc, expected 2"
+    grep -q "standard output carries the table" err.txt || fail "analyze $cmd --write-ids $target: $(cat err.txt)"
+    [ ! -s mixed.out ] || fail "analyze $cmd --write-ids $target wrote to standard output"
+  done
+done
+"$ANALYZE" clumps run/snapshot_0000.h5 --write-ids ids.h5 > ids.tsv
+[ -s ids.h5 ] && [ "$(wc -l < ids.tsv)" -eq 3 ] || fail "clumps --write-ids ids.h5"
+
 # bad input: exit 1, one line naming the file
 expect_error() {  # expect_error NEEDLE command...
   local needle=$1; shift

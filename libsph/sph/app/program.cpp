@@ -1,6 +1,7 @@
 #include "sph/app/program.hpp"
 
 #include <H5Epublic.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -68,6 +69,21 @@ CLI::Validator at_least(long long lo) {
         long long v = 0;
         if (!parse_whole(text, v) || v < lo)
           return "must be a whole number of at least " + std::to_string(lo) + ", got " + text;
+        return {};
+      },
+      "");
+}
+
+CLI::Validator not_standard_output() {
+  return CLI::Validator(
+      [](std::string& path) -> std::string {
+        struct stat out {
+        }, target{};
+        const bool same = path != "-" && ::fstat(STDOUT_FILENO, &out) == 0 &&
+                          ::stat(path.c_str(), &target) == 0 && out.st_dev == target.st_dev &&
+                          out.st_ino == target.st_ino;
+        if (path == "-" || same)
+          return "standard output carries the table; give a file name, got " + path;
         return {};
       },
       "");

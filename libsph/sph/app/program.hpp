@@ -38,6 +38,10 @@ CLI::Validator positive_number();
 /// --help: "-1" for an unsigned option would otherwise wrap to 2^64 - 1.
 CLI::Validator at_least(long long lo);
 
+/// A CLI11 check for a second output beside a table on standard output (--write-ids): not
+/// "-" and not standard output under another name (/dev/stdout), where the two would mix.
+CLI::Validator not_standard_output();
+
 /// Print `PROGRAM: warning: message` on standard error.
 void warn(const std::string& program, const std::string& message);
 
