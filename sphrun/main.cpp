@@ -66,6 +66,13 @@ int main(int argc, char** argv) {
       throw sph::InputError(scene.run.ic,
                             "/PartType0/MaterialIDs is missing: add it, or give [materials.0] in "
                             "the scene to run every particle as that ideal gas");
+    // A 1D Sod IC must not run as 3D (issue 25, item 9): the file's Dimension, when it gives
+    // one, is the scene's.
+    if (initial.header.dimension_in_file && initial.header.dimension != scene.run.dimension)
+      throw sph::InputError(scene.run.ic, "/Header Dimension is " +
+                                              std::to_string(initial.header.dimension) +
+                                              " but the scene's [run] dimension is " +
+                                              std::to_string(scene.run.dimension));
     const double t0 = initial.header.time;
     auto seconds = [](double x) {
       char b[32];

@@ -66,6 +66,10 @@ expect_error 1 "--angle.*\[0, 90\]" $B --speed 1 --angle 120
 expect_error 1 "nothere.h5" --target "$work/nothere.h5" --impactor "$work/imp.h5" --speed 1 --angle 0
 # shellcheck disable=SC2086
 expect_error 1 "--speed: 1e+06 km/s at contact is not below 0.1 c" $B --speed 1e6 --speed-unit kms --angle 0
+# A 1D or 2D file is not a body (issue 25, item 9).
+"$ICGEN" sod --dimension 1 --particles 100 -o "$work/sod1d.h5" 2>/dev/null
+expect_error 1 "--target: /Header Dimension is 1: a body for an impact is three-dimensional" \
+  --target "$work/sod1d.h5" --impactor "$work/imp.h5" --speed 1 --angle 0
 # shellcheck disable=SC2086
 expect_error 2 "--speed-unit" $B --speed 1 --speed-unit mph --angle 0
 # shellcheck disable=SC2086

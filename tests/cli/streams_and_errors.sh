@@ -85,6 +85,9 @@ expect_error 1 "required dataset /PartType0/SmoothingLengths" "$SPHRUN" scene.to
 # Nothing to run is an error, not "0 steps" and success (issue 25, item 9).
 expect_error 1 "late.h5: /Header Time 0.02 s is not before [run] t_end = 0.01 s" "$SPHRUN" scene.toml --ic late.h5 --out bad8
 expect_error 1 "nantime.h5: /Header Time is not finite" "$SPHRUN" scene.toml --ic nantime.h5 --out bad9
+# A 1D IC does not run as 3D: the file's Dimension is the scene's (issue 25, item 9).
+expect_error 1 "file.h5: /Header Dimension is 1 but the scene's [run] dimension is 3" \
+  "$SPHRUN" scene.toml --ic file.h5 --out bad11 --set run.dimension=3
 # A step below the default floor says what the floor is (t_end = 1e300: 1e-12 of it).
 expect_error 1 "(1e-12 of t_end: more than 1e12 steps to go; run.dt_min sets the floor)" \
   "$SPHRUN" scene.toml --ic file.h5 --out huge --set run.t_end=1e300
@@ -94,7 +97,7 @@ grep -v -e '^\[materials.0\]' -e '^gamma = 1.4' scene.toml > scene_nomat.toml
 expect_error 1 "nomat.h5: /PartType0/MaterialIDs is missing" "$SPHRUN" scene_nomat.toml --ic nomat.h5 --out bad10
 "$SPHRUN" scene.toml --ic nomat.h5 --out good_gas --quiet 2>/dev/null \
   || fail "an IC without MaterialIDs refused although the scene has [materials.0]"
-for d in bad1 bad2 bad3 bad4 bad5 bad6 bad7 bad8 bad9 bad10; do
+for d in bad1 bad2 bad3 bad4 bad5 bad6 bad7 bad8 bad9 bad10 bad11; do
   [ ! -e "$d/snapshot_0000.h5" ] || fail "$d: a snapshot was written for bad input"
 done
 expect_error 1 "output folder '/nonexistent-dir' does not exist" "$ICGEN" sod --dimension 1 --particles 100 -o /nonexistent-dir/x.h5

@@ -124,6 +124,9 @@ ImpactOrbit solve_impact_orbit(const ImpactOrbitSpec& sp) {
 BodySummary summarise_body(const io::Snapshot& body, const std::string& where) {
   const Particles& p = body.particles;
   if (p.empty()) throw InputError(where, "the body has no particles");
+  if (body.header.dimension != 3)
+    throw InputError(where, "/Header Dimension is " + std::to_string(body.header.dimension) +
+                                ": a body for an impact is three-dimensional");
   if (!p.has(Field::position) || !p.has(Field::mass) || !p.has(Field::velocity))
     throw InputError(where, "the body needs Coordinates, Velocities and Masses");
   BodySummary s;

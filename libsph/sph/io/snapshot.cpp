@@ -373,7 +373,10 @@ Snapshot read_contents(hid_t file, const std::string& name, const ReadOptions& o
       const double f = units.to_si({0, 1, 0, 0});
       for (int c = 0; c < 3; ++c) s.header.box_size[c] = (v.size() >= 3 ? v[c] : v[0]) * f;
     }
-    if (read_double_attribute(header, "Dimension", v)) s.header.dimension = static_cast<int>(v[0]);
+    if (read_double_attribute(header, "Dimension", v)) {
+      s.header.dimension = static_cast<int>(v[0]);
+      s.header.dimension_in_file = true;
+    }
     if (read_double_attribute(header, "NumPart_Total", v) && v.size() > 1)
       for (std::size_t t = 1; t < v.size(); ++t)
         if (v[t] != 0)

@@ -22,6 +22,7 @@ struct SnapshotHeader {
   std::array<double, 3> box_size{0, 0, 0};  ///< periodic box, or the extent SWIFT should use
   bool periodic = false;
   int dimension = 3;
+  bool dimension_in_file = false;  ///< read: the file's /Header has Dimension (else 3 assumed)
 };
 
 struct Snapshot {
