@@ -85,6 +85,9 @@ expect_error 1 "required dataset /PartType0/SmoothingLengths" "$SPHRUN" scene.to
 # Nothing to run is an error, not "0 steps" and success (issue 25, item 9).
 expect_error 1 "late.h5: /Header Time 0.02 s is not before [run] t_end = 0.01 s" "$SPHRUN" scene.toml --ic late.h5 --out bad8
 expect_error 1 "nantime.h5: /Header Time is not finite" "$SPHRUN" scene.toml --ic nantime.h5 --out bad9
+# A CFL number above 1 is warned about (issue 25, item 9).
+"$SPHRUN" scene.toml --ic file.h5 --out cfl10 --set hydro.cfl=10 --set run.max_steps=2 2> cfl.err >/dev/null || true
+grep -q "warning: \[hydro\] cfl = 10 is above 1" cfl.err || fail "no warning for cfl = 10: $(cat cfl.err)"
 # A 1D IC does not run as 3D: the file's Dimension is the scene's (issue 25, item 9).
 expect_error 1 "file.h5: /Header Dimension is 1 but the scene's [run] dimension is 3" \
   "$SPHRUN" scene.toml --ic file.h5 --out bad11 --set run.dimension=3

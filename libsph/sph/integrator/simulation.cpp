@@ -328,6 +328,13 @@ class Simulation {
   // shapes the flow within a sound-crossing time; below 1e-6 it is negligible there.
   void warn_about_scales() const {
     if (!scene_.hydro || p_.empty()) return;
+    // Above 1 the step is longer than a signal's crossing of the kernel (issue 25, item 9):
+    // explicit SPH is then unstable; 0.1-0.3 is the usual range.
+    if (scene_.hydro->cfl > 1)
+      std::fprintf(stderr,
+                   "%s: warning: [hydro] cfl = %g is above 1: a step is then longer than a "
+                   "signal takes to cross the kernel and the run is unstable (usual: 0.1-0.3)\n",
+                   options_.program.c_str(), scene_.hydro->cfl);
     const auto m = p_.real(Field::mass);
     const auto c = p_.real(Field::sound_speed);
     double mass = 0, c2 = 0;
