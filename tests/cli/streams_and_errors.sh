@@ -72,6 +72,7 @@ for name, edit in [("nan.h5", lambda f: f["PartType0/InternalEnergies"].__setite
                    ("noh.h5", lambda f: [f["PartType0"].__delitem__(k) for k in ("SmoothingLengths", "SmoothingLength")]),
                    ("late.h5", lambda f: f["Header"].attrs.__setitem__("Time", [0.02])),
                    ("nantime.h5", lambda f: f["Header"].attrs.__setitem__("Time", [np.nan])),
+                   ("early.h5", lambda f: f["Header"].attrs.__setitem__("Time", [-0.01])),
                    ("nomat.h5", lambda f: f["PartType0"].__delitem__("MaterialIDs"))]:
     shutil.copy("file.h5", name)
     with h5py.File(name, "r+") as f:
@@ -85,6 +86,10 @@ expect_error 1 "required dataset /PartType0/SmoothingLengths" "$SPHRUN" scene.to
 # Nothing to run is an error, not "0 steps" and success (issue 25, item 9).
 expect_error 1 "late.h5: /Header Time 0.02 s is not before [run] t_end = 0.01 s" "$SPHRUN" scene.toml --ic late.h5 --out bad8
 expect_error 1 "nantime.h5: /Header Time is not finite" "$SPHRUN" scene.toml --ic nantime.h5 --out bad9
+# A run may start at a negative time: it writes its first snapshot there and runs to t_end
+# (it used to report a collapsed time step at step 0; issue 25, item 12).
+"$SPHRUN" scene.toml --ic early.h5 --out early --quiet 2>early.err || fail "negative start time: $(cat early.err)"
+[ -e early/snapshot_0000.h5 ] || fail "negative start time: no first snapshot"
 # A CFL number above 1 is warned about (issue 25, item 9).
 "$SPHRUN" scene.toml --ic file.h5 --out cfl10 --set hydro.cfl=10 --set run.max_steps=2 2> cfl.err >/dev/null || true
 grep -q "warning: \[hydro\] cfl = 10 is above 1" cfl.err || fail "no warning for cfl = 10: $(cat cfl.err)"

@@ -34,6 +34,12 @@ namespace {
 namespace fs = std::filesystem;
 using clock_type = std::chrono::steady_clock;
 
+// `target` less a relative tolerance towards minus infinity, whatever its sign (an IC may start
+// at a negative time: target (1 - rel) would then lie after it; issue 25, item 12).
+double just_below(double target, double rel) {
+  return target >= 0 ? target * (1 - rel) : target * (1 + rel);
+}
+
 std::string fmt(const char* f, double x) {
   char b[64];
   std::snprintf(b, sizeof b, f, x);
@@ -224,7 +230,7 @@ class Simulation {
     const double to_output = std::min(t_end - time_, next_snapshot_time_ - time_);
     if (to_output < dt) dt = to_output, limit = StepLimit::output;
     if (!(dt >= dt_floor()) && time_ + dt < t_end * (1 - 1e-14) &&
-        time_ + dt < next_snapshot_time_ * (1 - 1e-14))
+        time_ + dt < just_below(next_snapshot_time_, 1e-14))
       fail(collapse_message(dt, dt_floor(), limiting_particle()));
     kick_drift(dt);
     derivatives();
@@ -482,7 +488,8 @@ class Simulation {
   void write_due_snapshot() {
     // With time bins, outputs fall only on the full synchronisation that ends an interval.
     if (binned() && bins_.now() != max_ticks && step_ > 0) return;
-    if (time_ < next_snapshot_time_ * (1 - 1e-12) && time_ < scene_.run.t_end * (1 - 1e-14)) return;
+    if (time_ < just_below(next_snapshot_time_, 1e-12) && time_ < scene_.run.t_end * (1 - 1e-14))
+      return;
     {
       write_snapshot_now();
       const double every = scene_.run.snapshot_every;
