@@ -17,6 +17,7 @@
 #include <cstring>
 #include <string>
 
+#include "sph/core/error.hpp"
 #include "sph/icgen/body.hpp"
 #include "sph/icgen/profile.hpp"
 #include "sph/icgen/profile_options.hpp"
@@ -142,6 +143,12 @@ void expect_resume_repeats(bool bins) {
   part.run.max_steps = 0;
   sph::integrator::RunOptions ropt = opt;
   ropt.resume_dir = part.run.output_dir;
+  if (bins) {
+    // A checkpoint with time bins does not continue with one global step.
+    auto global = part;
+    global.run.time_bins = false;
+    EXPECT_THROW(sph::integrator::resume_scene(global, ropt), sph::InputError);
+  }
   const auto second = sph::integrator::resume_scene(part, ropt);
   EXPECT_EQ(second.steps, full.steps);
   expect_identical(sph::icgen::last_snapshot(whole.run.output_dir),

@@ -86,6 +86,11 @@ class Simulation {
                          "[run] time_bins is on but the checkpoint has no time bins (it was "
                          "written by a run with one global step)");
       bins_.restore(r.bins_t_begin, r.bins_t_end, r.bins_now);
+    } else if (p_.has(Field::step_begin)) {
+      // Mid-interval, inactive particles hold predicted values and half-step copies of
+      // their own steps: one global step cannot continue from them.
+      throw InputError(scene_.run.output_dir + "/checkpoint.h5",
+                       "the checkpoint was written with [run] time_bins on: resume with it on");
     }
     resumed_ = true;
   }
