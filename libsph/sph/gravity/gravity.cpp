@@ -423,12 +423,6 @@ struct Inputs {
   tree::Octree* shared_tree;             // the step's tree over x, or null: build one here
   std::span<const std::uint8_t> active;  // sinks to sum for (empty: all)
   bool is_active(std::uint32_t i) const { return active.empty() || active[i] != 0; }
-  bool any_active(const tree::Node& g) const {
-    if (active.empty()) return true;
-    for (std::uint32_t i = g.first; i < g.last; ++i)
-      if (active[i]) return true;
-    return false;
-  }
   Sinks sinks() const {
     return Sinks{x.x.data(), x.y.data(),   x.z.data(), mass.data(),
                  H.data(),   reach.data(), Hw.data(),  zo.data()};
@@ -601,7 +595,7 @@ GravityResult tree_gravity(const Inputs& in, std::span<double> zo_out, const Gra
 #pragma omp for schedule(dynamic, 4)
     for (std::int64_t gg = 0; gg < ng; ++gg) {
       const tree::Node& grp = groups[static_cast<std::size_t>(gg)];
-      if (!in.any_active(grp)) continue;
+      if (!tree::any_marked(grp, in.active)) continue;
       double a_min = std::numeric_limits<double>::infinity();
       if (relative)
         for (std::uint32_t i = grp.first; i < grp.last; ++i)

@@ -35,6 +35,20 @@ void with_floor(const Particles& p, const eos::Materials* materials, Body&& body
   body(MaterialFloor{*materials, p.integer(Field::material_id), p.real(Field::density)});
 }
 
+// Calls body(clamp) with clamp(i, x): x, held at particle i's floor if `e` is bounded below
+// (the per-particle kicks and predictions of individual time steps).
+template <class Body>
+void with_clamp(const Particles& p, const Evolution& e, const eos::Materials* materials,
+                Body&& body) {
+  if (!e.bounded_below) {
+    body([](std::size_t, double x) { return x; });
+    return;
+  }
+  with_floor(p, materials, [&](const auto& lowest) {
+    body([&](std::size_t i, double x) { return std::max(lowest(i), x); });
+  });
+}
+
 // q = q_from + r dt/2, every component (held at the floor for bounded quantities).
 void half_kick(Particles& p, const Evolution& e, Field from, Field to, double half,
                const eos::Materials* materials) {
@@ -203,16 +217,10 @@ void Leapfrog::predict(Particles& p, std::span<const double> offset) const {
       auto q = p.component(e.value, c);
       const auto qh = std::as_const(p).component(e.half, c);
       const auto r = std::as_const(p).component(e.rate, c);
-      auto body = [&](const auto& floor) {
+      with_clamp(p, e, materials_, [&](const auto& clamp) {
 #pragma omp parallel for schedule(static)
-        for (std::size_t i = 0; i < n; ++i) q[i] = floor(i, qh[i] + offset[i] * r[i]);
-      };
-      if (e.bounded_below)
-        with_floor(p, materials_, [&](const auto& lowest) {
-          body([&](std::size_t i, double x) { return std::max(lowest(i), x); });
-        });
-      else
-        body([](std::size_t, double x) { return x; });
+        for (std::size_t i = 0; i < n; ++i) q[i] = clamp(i, qh[i] + offset[i] * r[i]);
+      });
     }
   }
 }
@@ -231,17 +239,11 @@ void Leapfrog::kick(Particles& p, Kick kind, std::span<const double> half,
       const auto q = std::as_const(p).component(from, c);
       const auto r = std::as_const(p).component(e.rate, c);
       auto out = p.component(to, c);
-      auto body = [&](const auto& floor) {
+      with_clamp(p, e, materials_, [&](const auto& clamp) {
 #pragma omp parallel for schedule(static)
         for (std::size_t i = 0; i < n; ++i)
-          if (selected[i]) out[i] = floor(i, q[i] + half[i] * r[i]);
-      };
-      if (e.bounded_below)
-        with_floor(p, materials_, [&](const auto& lowest) {
-          body([&](std::size_t i, double x) { return std::max(lowest(i), x); });
-        });
-      else
-        body([](std::size_t, double x) { return x; });
+          if (selected[i]) out[i] = clamp(i, q[i] + half[i] * r[i]);
+      });
     }
   }
 }

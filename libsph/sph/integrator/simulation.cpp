@@ -287,8 +287,7 @@ class Simulation {
   void open_steps() {
     if (bins_.now() == max_ticks) bins_.start_interval(p_, time_, interval_end());
     auto t = timer_.time(Phase::integrate);
-    bins_.inactive(p_, mask_);
-    for (auto& m : mask_) m = m ? 0 : 1;  // active
+    bins_.active(p_, mask_);
     wanted_.assign(p_.size(), std::numeric_limits<double>::infinity());
     recipe_.particle_time_steps(p_, wanted_);
     std::size_t shortest = p_.size();

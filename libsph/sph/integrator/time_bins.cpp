@@ -36,9 +36,7 @@ void for_each_active_particle(const Particles& p, std::span<const std::uint8_t> 
 #pragma omp for schedule(dynamic, 8)
     for (std::int64_t g = 0; g < ng; ++g) {
       const tree::Node& grp = search.group(static_cast<std::size_t>(g));
-      bool any = false;
-      for (std::uint32_t i = grp.first; i < grp.last && !any; ++i) any = active[i] != 0;
-      if (!any) continue;
+      if (!tree::any_marked(grp, active)) continue;
       search.candidates(static_cast<std::size_t>(g), tree::NeighbourMode::symmetric, cand, stack);
       const std::size_t nc = cand.size();
       cx.resize(nc), cy.resize(nc), cz.resize(nc), cH.resize(nc);
@@ -124,47 +122,56 @@ void TimeBins::half_steps(const Particles& p, std::vector<double>& out) const {
   }
 }
 
-void TimeBins::inactive(const Particles& p, std::vector<std::uint8_t>& out) const {
+void TimeBins::mark(const Particles& p, bool ending_now, std::vector<std::uint8_t>& out) const {
   const auto e = p.integer(Field::step_end);
   out.resize(p.size());
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < p.size(); ++i) out[i] = e[i] != now_ ? 1 : 0;
+  for (std::size_t i = 0; i < p.size(); ++i) out[i] = (e[i] == now_) == ending_now ? 1 : 0;
 }
 
 TimeBins::NewSteps TimeBins::begin_steps(Particles& p, std::span<const std::uint8_t> active,
                                          std::span<const double> wanted, const Limiter& limiter,
                                          std::vector<double>& opening_half,
                                          std::vector<double>& correction_half,
-                                         std::vector<std::uint8_t>& woken) const {
+                                         std::vector<std::uint8_t>& woken) {
   const std::size_t n = p.size();
   auto begin = p.integer(Field::step_begin);
   auto end = p.integer(Field::step_end);
   NewSteps result;
-  // The bin each particle holds, or (active) wants.
-  std::vector<TimeBin> bin(n);
+  // The bin each particle holds, or (active) wants; the first collapsed one (an exact
+  // minimum of indices: the same on any number of threads).
+  std::vector<TimeBin>& bin = bin_;
+  bin.resize(n);
+  std::size_t collapsed = result.collapsed;
+#pragma omp parallel for schedule(static) reduction(min : collapsed)
   for (std::size_t i = 0; i < n; ++i) {
     if (!active[i]) {
       bin[i] = bin_of_length(end[i] - begin[i]);
       continue;
     }
     const TimeBin b = timeline_.bin_for(wanted[i]);
-    if (b < 0 && result.collapsed == NewSteps{}.collapsed) result.collapsed = i;
+    if (b < 0) collapsed = std::min(collapsed, i);
     bin[i] = std::max<TimeBin>(b, 0);
   }
+  result.collapsed = collapsed;
   // Limited by the neighbours (Saitoh & Makino 2009) and aligned with the timeline. Only a
   // particle whose bin changes needs its neighbours: one that keeps its bin met the limit
   // when it took it, and its neighbours have met it since (a neighbour whose bin fell woke
   // it), so it neither grows beyond them nor shrinks below them. Skipping the walk for it
   // is what keeps the limiter's cost at a fraction of the force loop's.
-  std::vector<TimeBin> next(n, 0);
-  std::vector<std::uint8_t> changing(n, 0);
+  std::vector<TimeBin>& next = next_;
+  std::vector<std::uint8_t>& changing = changing_;
+  next.assign(n, 0);
+  changing.assign(n, 0);
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (!active[i]) continue;
     next[i] = Timeline::next_bin(bin[i], now_);
     const IntegerTime length = end[i] - begin[i];
     changing[i] = length <= 0 || next[i] != bin_of_length(length) ? 1 : 0;
   }
-  std::vector<TimeBin> wake(n, static_cast<TimeBin>(max_bin));
+  std::vector<TimeBin>& wake = wake_;
+  wake.assign(n, static_cast<TimeBin>(max_bin));
   if (limiter.search != nullptr) {
     const auto x = p.vec(Field::position);
     const auto v = p.vec(Field::velocity);
@@ -208,6 +215,8 @@ TimeBins::NewSteps TimeBins::begin_steps(Particles& p, std::span<const std::uint
   opening_half.assign(n, 0.0);
   correction_half.assign(n, 0.0);
   woken.assign(n, 0);
+  std::size_t woken_count = 0;
+#pragma omp parallel for schedule(static) reduction(+ : woken_count)
   for (std::size_t i = 0; i < n; ++i) {
     const double tb = timeline_.time(begin[i]);
     if (active[i]) {
@@ -232,9 +241,10 @@ TimeBins::NewSteps TimeBins::begin_steps(Particles& p, std::span<const std::uint
       begin[i] = now_;
       end[i] = cut;
       woken[i] = 1;
-      ++result.woken;
+      ++woken_count;
     }
   }
+  result.woken = woken_count;
   return result;
 }
 

@@ -42,8 +42,10 @@ class TimeBins {
   void prediction_offsets(const Particles& p, std::vector<double>& out) const;
   /// Per particle, half its current step, dt_i/2 (s).
   void half_steps(const Particles& p, std::vector<double>& out) const;
+  /// 1 for the particles whose step ends now (active), 0 for the others.
+  void active(const Particles& p, std::vector<std::uint8_t>& out) const { mark(p, true, out); }
   /// 1 for the particles whose step does not end now (the complement of the active set).
-  void inactive(const Particles& p, std::vector<std::uint8_t>& out) const;
+  void inactive(const Particles& p, std::vector<std::uint8_t>& out) const { mark(p, false, out); }
 
   /// What begin_steps did.
   struct NewSteps {
@@ -55,28 +57,34 @@ class TimeBins {
   struct Limiter {
     /// The step's neighbour search (supports H = gamma h); null: no limiter.
     const tree::NeighbourSearch* search = nullptr;
-    /// 2 cfl gamma_K (time_step.hpp): an inactive neighbour j is also woken when its CFL
-    /// step with the signal velocity of its pair with an active particle,
+    /// 2 cfl gamma_K (time_step.hpp): an inactive neighbour j of an active particle whose bin
+    /// changes is also woken when its CFL step with the pair's signal velocity,
     /// courant h_j / v_sig,ij, falls below its step's bin (0: not used).
     double courant = 0;
   };
   /// New steps for the particles marked in `active` (whose step ended now), from their
-  /// wanted steps `wanted` (s; infinity: the rest of the interval). With a limiter: an
-  /// active particle's bin is at most its neighbours' smallest + 2, and an inactive
-  /// neighbour whose bin exceeds an active particle's new bin + 2 (or its own CFL bin with
-  /// the pair's signal velocity) is woken. Sets `opening_half` (dt_new/2 of the active ones),
-  /// `correction_half` ((dt_new - dt_old)/2 of the woken ones) and `woken`.
+  /// wanted steps `wanted` (s; infinity: the rest of the interval). With a limiter, for each
+  /// active particle whose bin changes: its bin is at most its neighbours' smallest + 2, and
+  /// an inactive neighbour whose bin exceeds its new bin + 2 (or the neighbour's own CFL bin
+  /// with the pair's signal velocity) is woken: its step restarts now and ends with the
+  /// waker's next one. Sets `opening_half` (dt_new/2 of the active ones), `correction_half`
+  /// ((t - t_b) + dt_new/2 - dt_old/2 of the woken ones, added to their half-step values)
+  /// and `woken`.
   NewSteps begin_steps(Particles& p, std::span<const std::uint8_t> active,
                        std::span<const double> wanted, const Limiter& limiter,
                        std::vector<double>& opening_half, std::vector<double>& correction_half,
-                       std::vector<std::uint8_t>& woken) const;
+                       std::vector<std::uint8_t>& woken);
 
   /// Particles per bin (by the length of their current step, floor(log2 ticks)).
   std::array<long, max_bin + 1> histogram(const Particles& p) const;
 
  private:
+  void mark(const Particles& p, bool ending_now, std::vector<std::uint8_t>& out) const;
+
   Timeline timeline_{0.0, 1.0};
   IntegerTime now_ = 0;
+  std::vector<TimeBin> bin_, next_, wake_;  // scratch of begin_steps, kept between steps
+  std::vector<std::uint8_t> changing_;
 };
 
 }  // namespace sph::integrator

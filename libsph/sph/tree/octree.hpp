@@ -32,6 +32,15 @@ struct Node {
   std::uint32_t count() const { return last - first; }
 };
 
+/// Whether `node` holds a particle marked non-zero in `mask` (an empty mask marks all): the
+/// pair loops skip a group without an active particle (individual time steps).
+inline bool any_marked(const Node& node, std::span<const std::uint8_t> mask) {
+  if (mask.empty()) return true;
+  for (std::uint32_t i = node.first; i < node.last; ++i)
+    if (mask[i]) return true;
+  return false;
+}
+
 class Octree {
  public:
   /// Build over `position` (expected in Morton order, see sph::sort_by_morton). `radius`

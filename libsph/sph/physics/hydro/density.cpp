@@ -404,12 +404,8 @@ DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::Hydro
   search.build(solver.x, cp.real(Field::smoothing_length), factor);
   std::vector<std::uint32_t> groups;
   groups.reserve(search.group_count());
-  for (std::size_t g = 0; g < search.group_count(); ++g) {
-    const tree::Node& node = search.group(g);
-    bool any = active.empty();
-    for (std::uint32_t i = node.first; i < node.last && !any; ++i) any = pending[i] != 0;
-    if (any) groups.push_back(static_cast<std::uint32_t>(g));
-  }
+  for (std::size_t g = 0; g < search.group_count(); ++g)
+    if (tree::any_marked(search.group(g), active)) groups.push_back(static_cast<std::uint32_t>(g));
   const tree::Boundary& b = solver.boundary;
   const bool px = b.periodic[0], py = b.periodic[1], pz = b.periodic[2];
   const double Lx = b.length[0], Ly = b.length[1], Lz = b.length[2];

@@ -110,11 +110,7 @@ ForceStats run(Particles& p, tree::NeighbourSearch& search, const ForceConfig& c
 #pragma omp for schedule(dynamic, 8)
     for (std::int64_t g = 0; g < ng; ++g) {
       const tree::Node& grp = search.group(static_cast<std::size_t>(g));
-      if (!active.empty()) {
-        bool any = false;
-        for (std::uint32_t i = grp.first; i < grp.last && !any; ++i) any = active[i] != 0;
-        if (!any) continue;
-      }
+      if (!tree::any_marked(grp, active)) continue;
       search.candidates(static_cast<std::size_t>(g), tree::NeighbourMode::symmetric, cand, stack);
       const std::size_t nc = cand.size();
       if (tr2.size() < nc) {
