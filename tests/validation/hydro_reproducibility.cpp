@@ -231,7 +231,9 @@ void expect_planet_resume_repeats(bool bins) {
   EXPECT_EQ(second.steps, full.steps);
   // The resumed part's steps are set by the gravity criterion (else its carried-over value
   // would not be tested); with bins each particle's own gravity criterion sets its bin.
-  if (!bins) EXPECT_GT(second.steps_limited_by[gravity], 0);
+  if (!bins) {
+    EXPECT_GT(second.steps_limited_by[gravity], 0);
+  }
   expect_identical(sph::icgen::last_snapshot(whole.run.output_dir),
                    sph::icgen::last_snapshot(part.run.output_dir));
   expect_identical(sph::io::read_snapshot(whole.run.output_dir + "/snapshot_0001.h5"),

@@ -6,7 +6,7 @@
 // than without the limiter. Energy is measured at the full synchronisations (the outputs),
 // where every particle's state, potential included, belongs to one time.
 // Not asserted, printed: the issue's energy bound, no worse than 2 times the global step's. At
-// CFL 0.2 the bins' error is 4-13 times the global step's (Noh: equal), because it is the
+// CFL 0.2 the bins' error is 4-16 times the global step's (Noh: below it), because it is the
 // time-integration error of particles on longer steps, second order in the step
 // (EnergyErrorIsSecondOrderInTheStep), while the global step's is not limited by time
 // integration at all: it barely changes when its CFL number is halved. See the issue's note.
@@ -93,26 +93,20 @@ void expect_error_within(const char* what, double bins_error, double global_erro
   EXPECT_LE(bins_error, 1.1 * global_error) << what;
 }
 
-const char* kSod1D = R"([run]
-t_end = 0.2
-snapshot_every = 0.02
-dimension = 1
-checkpoint_every = 0
-[box]
-periodic = [2.0, 0.0, 0.0]
-[hydro]
-kernel = "cubic_spline"
-eta = 1.2348
-cfl = 0.2
-[artificial_viscosity]
-alpha = 1.0
-beta = 2.0
-balsara = false
-[artificial_conductivity]
-alpha_u = 1.0
-[materials.0]
-gamma = 1.6666666666666667
-)";
+// The verification scenes' shared numerics (as tests/validation/hydro_*.cpp): cubic spline,
+// eta 1.2348, CFL 0.2, Monaghan (1992) viscosity alpha 1, beta 2 with Balsara's switch unless
+// `balsara` is false, gamma 5/3. `head`: the [run] lines (and [box]); `extra`: more sections.
+std::string scene(const std::string& head, const std::string& extra = "", bool balsara = true) {
+  return "[run]\ncheckpoint_every = 0\n" + head +
+         "[hydro]\nkernel = \"cubic_spline\"\neta = 1.2348\ncfl = 0.2\n"
+         "[artificial_viscosity]\nalpha = 1.0\nbeta = 2.0\nbalsara = " +
+         (balsara ? "true" : "false") + "\n" + extra +
+         "[materials.0]\ngamma = 1.6666666666666667\n";
+}
+
+const std::string kSod1D =
+    scene("t_end = 0.2\nsnapshot_every = 0.02\ndimension = 1\n[box]\nperiodic = [2.0, 0.0, 0.0]\n",
+          "[artificial_conductivity]\nalpha_u = 1.0\n", false);
 
 TEST(TimeBins, Sod1DErrorsAsTheGlobalStep) {
   icgen::SodSpec spec;
@@ -138,26 +132,9 @@ TEST(TimeBins, Sod1DErrorsAsTheGlobalStep) {
   expect_error_within("|x_shock - exact|", eb[2], eg[2]);
 }
 
-const char* kSod3D = R"([run]
-t_end = 0.2
-snapshot_every = 0.02
-dimension = 3
-checkpoint_every = 0
-[box]
-periodic = [2.0, 0.5, 0.5]
-[hydro]
-kernel = "cubic_spline"
-eta = 1.2348
-cfl = 0.2
-[artificial_viscosity]
-alpha = 1.0
-beta = 2.0
-balsara = true
-[artificial_conductivity]
-alpha_u = 1.0
-[materials.0]
-gamma = 1.6666666666666667
-)";
+const std::string kSod3D =
+    scene("t_end = 0.2\nsnapshot_every = 0.02\ndimension = 3\n[box]\nperiodic = [2.0, 0.5, 0.5]\n",
+          "[artificial_conductivity]\nalpha_u = 1.0\n");
 
 TEST(TimeBins, Sod3DErrorsAsTheGlobalStep) {
   icgen::SodSpec spec;
@@ -184,9 +161,10 @@ TEST(TimeBins, Sod3DErrorsAsTheGlobalStep) {
 }
 
 // The bins' energy error is the time-integration error of the multi-step leapfrog: second
-// order in the step. Sod 3D at CFL 0.2, 0.1 and 0.05; measured ratios 3.6 and 3.9 (order
-// 1.9). Bound: order 1.6, well above a first-order error (an inconsistent kick or
-// prediction: order 1), below the measured 1.9 by the scatter of the two ratios.
+// order in the step. Sod 3D at CFL 0.2, 0.1 and 0.05; measured ratios 4.4 and 3.9 (order
+// 2.05). Bound: order 1.6, well above a first-order error (an inconsistent kick or
+// prediction: order 1), below the measured 2.05 by more than the scatter of the two ratios (their
+// orders: 2.1, 2.0).
 TEST(TimeBins, EnergyErrorIsSecondOrderInTheStep) {
   icgen::SodSpec spec;
   spec.dimension = 3;
@@ -207,24 +185,8 @@ TEST(TimeBins, EnergyErrorIsSecondOrderInTheStep) {
   EXPECT_GE(order, 1.6);
 }
 
-const char* kSedov = R"([run]
-t_end = 0.1
-snapshot_every = 0.01
-dimension = 3
-checkpoint_every = 0
-[box]
-periodic = [1.0, 1.0, 1.0]
-[hydro]
-kernel = "cubic_spline"
-eta = 1.2348
-cfl = 0.2
-[artificial_viscosity]
-alpha = 1.0
-beta = 2.0
-balsara = true
-[materials.0]
-gamma = 1.6666666666666667
-)";
+const std::string kSedov =
+    scene("t_end = 0.1\nsnapshot_every = 0.01\ndimension = 3\n[box]\nperiodic = [1.0, 1.0, 1.0]\n");
 
 // The blast in gas 1e7 times colder than the deposit (SedovSpec::energy_contrast): the case
 // Saitoh & Makino (2009) built the limiter for.
@@ -251,26 +213,11 @@ TEST(TimeBins, SedovInColdGasWithTheLimiter) {
   EXPECT_NEAR(rb, rg, 0.02 * rg);  // the issue's bound
   expect_error_within("|R_blast - exact|", std::abs(rb - R), std::abs(rg - R));
   // Without the limiter the cold gas beside the blast keeps steps 2^5 times the blast's
-  // (measured: energy error 1.3e-2 against 4.1e-3 with it).
+  // (measured: energy error 1.3e-2 against 7.3e-3 with it).
   EXPECT_LT(b.energy, nl.energy);
 }
 
-const char* kNoh = R"([run]
-t_end = 0.6
-snapshot_every = 0.05
-dimension = 3
-checkpoint_every = 0
-[hydro]
-kernel = "cubic_spline"
-eta = 1.2348
-cfl = 0.2
-[artificial_viscosity]
-alpha = 1.0
-beta = 2.0
-balsara = true
-[materials.0]
-gamma = 1.6666666666666667
-)";
+const std::string kNoh = scene("t_end = 0.6\nsnapshot_every = 0.05\ndimension = 3\n");
 
 TEST(TimeBins, NohErrorsAsTheGlobalStep) {
   icgen::NohSpec spec;
@@ -298,30 +245,14 @@ TEST(TimeBins, NohErrorsAsTheGlobalStep) {
   const auto eg = errors(g.end), eb = errors(b.end);
   expect_error_within("|R_shock - 0.2|", eb[0], eg[0]);
   expect_error_within("|<rho> behind - 64|", eb[1], eg[1]);
-  // Here the issue's energy bound holds (measured 7.2e-4 against 8.3e-4).
+  // Here the issue's energy bound holds (measured 5.6e-4 against 8.3e-4).
   EXPECT_LE(b.energy, 2 * g.energy);
 }
 
-const char* kEvrard = R"([run]
-t_end = 0.8
-snapshot_every = 0.05
-checkpoint_every = 0
-[hydro]
-kernel = "cubic_spline"
-eta = 1.2348
-cfl = 0.2
-[artificial_viscosity]
-alpha = 1.0
-beta = 2.0
-balsara = true
-[self_gravity]
-mode = "tree"
-opening_angle = 0.5
-softening = "kernel"
-gravitational_constant = 1.0
-[materials.0]
-gamma = 1.6666666666666667
-)";
+const std::string kEvrard =
+    scene("t_end = 0.8\nsnapshot_every = 0.05\n",
+          "[self_gravity]\nmode = \"tree\"\nopening_angle = 0.5\nsoftening = \"kernel\"\n"
+          "gravitational_constant = 1.0\n");
 
 TEST(TimeBins, EvrardCollapseAsTheGlobalStep) {
   const io::Snapshot ic = icgen::make_evrard(icgen::evrard_spec_for_particles(3000));
