@@ -2,13 +2,13 @@
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
-#include <gsl/gsl_roots.h>
 
 #include <cmath>
 #include <functional>
 #include <sstream>
 
 #include "sph/core/error.hpp"
+#include "sph/core/root.hpp"
 #include "sph/eos/material_data.hpp"
 #include "sph/eos/material_ids.hpp"
 
@@ -23,34 +23,6 @@ std::string g(double v) {
   s.precision(10);
   s << v;
   return s.str();
-}
-
-// GSL Brent on [lo, hi] (f(lo), f(hi) of opposite signs or zero), relative tolerance 1e-13.
-double brent(const std::function<double(double)>& f, double lo, double hi,
-             const std::string& what) {
-  gsl_function F;
-  F.function = [](double x, void* p) {
-    return (*static_cast<const std::function<double(double)>*>(p))(x);
-  };
-  F.params = const_cast<std::function<double(double)>*>(&f);
-  gsl_root_fsolver* s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  gsl_error_handler_t* old = gsl_set_error_handler_off();
-  int status = gsl_root_fsolver_set(s, &F, lo, hi);
-  double x = 0.5 * (lo + hi);
-  for (int it = 0; status == GSL_SUCCESS && it < 200; ++it) {
-    status = gsl_root_fsolver_iterate(s);
-    if (status != GSL_SUCCESS) break;
-    x = gsl_root_fsolver_root(s);
-    const double a = gsl_root_fsolver_x_lower(s), b = gsl_root_fsolver_x_upper(s);
-    status = gsl_root_test_interval(a, b, 0.0, 1e-13);
-    if (status == GSL_SUCCESS) break;
-    if (status == GSL_CONTINUE) status = GSL_SUCCESS;
-  }
-  gsl_root_fsolver_free(s);
-  gsl_set_error_handler(old);
-  if (status != GSL_SUCCESS)
-    throw NumericalError(what + ": root finding failed (" + gsl_strerror(status) + ")");
-  return x;
 }
 
 // u on the adiabat du/drho = P/rho^2 from (rho_ref, u_ref) to rho, GSL rk8pd in x = ln rho.
@@ -194,8 +166,8 @@ double material_density(const Material& m, double P, double T) {
     if (fr <= 0) {
       if (fr == 0) return r;
       // Brent in ln rho: the pressure is smoother there over wide brackets.
-      const double x =
-          brent([&](double xl) { return f(std::exp(xl)); }, std::log(r), std::log(r_prev), what);
+      const double x = brent_root([&](double xl) { return f(std::exp(xl)); }, std::log(r),
+                                  std::log(r_prev), what);
       return std::exp(x);
     }
     r_prev = r;
@@ -221,7 +193,7 @@ double material_internal_energy_on_adiabat(const Material& m, double rho_ref, do
       const double ha = h(a), hb = h(b);
       if (ha >= 0) return u_lo;  // below the table's coldest state: clamp (documented)
       if (hb <= 0) return u_hi;
-      return std::exp(brent(h, a, b, m.name + ": adiabat at rho = " + g(rho)));
+      return std::exp(brent_root(h, a, b, m.name + ": adiabat at rho = " + g(rho)));
     }
   }
   return nan_v;

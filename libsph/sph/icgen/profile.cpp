@@ -42,6 +42,7 @@
 #include <string>
 
 #include "sph/core/error.hpp"
+#include "sph/core/root.hpp"
 
 namespace sph::icgen {
 namespace {
@@ -69,35 +70,59 @@ std::string fmt(double x) {
   return buf;
 }
 
-/// Density of a power-law layer: rho solves rho = density(P, K rho^a). Secant iteration on
-/// x = ln rho, F(x) = ln density(P, K e^{a x}) - x, from the guess `hint`; F' = a dln rho/dln T
-/// - 1 < 0 for every material with a unique solution, so the iteration is well posed.
-double power_law_density(const LayerEos& eos, double P, double K, double a, double hint,
-                         const std::string& name) {
-  auto F = [&](double x) { return std::log(eos.density(P, K * std::exp(a * x))) - x; };
-  double x0 = std::log(hint);
-  double f0 = F(x0);
-  if (std::abs(f0) < 1e-14) return hint;
-  double x1 = x0 + f0;  // one fixed-point step, then secant
-  for (int it = 0; it < 100; ++it) {
-    const double f1 = F(x1);
-    if (!std::isfinite(f1)) break;
-    if (std::abs(f1) < 1e-13) return std::exp(x1);
-    const double slope = (f1 - f0) / (x1 - x0);
-    const double x2 = (slope != 0.0 && std::isfinite(slope)) ? x1 - f1 / slope : x1 + f1;
+/// Density of a power-law layer at pressure P: the root of P(rho, K rho^a) = P, one equation
+/// in rho alone (WoMa solves the same one by bisection). The root taken is the one that
+/// continues the profile: from `hint`, the density of the last accepted step, a bracket grows
+/// geometrically towards the sign change, then Brent in ln rho. (The nested form
+/// rho = density(P, K rho^a), iterated, ran away as soon as a trial temperature had no
+/// condensed root: power = 2 from a granite surface.) A barotropic test EOS without `pressure`
+/// does not depend on T: density(P, T(hint)) is its answer. T = T_top (rho/rho_top)^a is
+/// K rho^a with K = T_top / rho_top^a.
+double power_law_density(const LayerEos& eos, double P, double T_top, double rho_top, double a,
+                         double hint, const std::string& name) {
+  auto T_at = [&](double rho) { return T_top * std::pow(rho / rho_top, a); };
+  if (!eos.pressure) return eos.density(P, T_at(hint));
+  auto g = [&](double x) {
+    const double rho = std::exp(x);
+    return eos.pressure(rho, T_at(rho)) - P;
+  };
+  double x0 = std::log(hint), g0 = g(x0);
+  if (g0 == 0) return hint;
+  // Denser when the pressure is short, lighter when it is over.
+  const double direction = g0 < 0 ? 1.0 : -1.0;
+  double step = 1e-3;
+  for (int it = 0; it < 60; ++it, step *= 2) {
+    const double x1 = x0 + direction * step;
+    const double g1 = g(x1);
+    if (!std::isfinite(g1)) break;
+    if ((g1 < 0) != (g0 < 0) || g1 == 0) {
+      if (g1 == 0) return std::exp(x1);
+      return std::exp(brent_root(g, std::min(x0, x1), std::max(x0, x1),
+                                 "profile: power-law density of layer '" + name + "'", 1e-14));
+    }
     x0 = x1;
-    f0 = f1;
-    x1 = x2;
-    if (std::abs(x1 - x0) < 1e-13) return std::exp(x1);
+    g0 = g1;
   }
-  throw NumericalError("profile: power-law temperature of layer '" + name +
-                       "' has no density at P = " + fmt(P) + " Pa");
+  throw NumericalError("profile: power-law temperature T = K rho^" + fmt(a) + " of layer '" + name +
+                       "' gives no density at P = " + fmt(P) + " Pa (searched from " + fmt(hint) +
+                       " to " + fmt(std::exp(x0)) + " kg/m^3)");
 }
 
 struct LayerContext {
   const ProfileLayer* layer = nullptr;
   double T_top = 0, K = 0;
+  double P_top = 0, rho_top = 0;  ///< a power-law layer's anchor
+  /// The density of the last accepted step of a power-law layer: where its root search starts
+  /// (rejected trial stages must not move it).
   mutable double rho_hint = 0;
+
+  /// Marks the state (P, T_state) as accepted by the integration.
+  void accept(double P, double T_state) const {
+    if (layer->thermal.kind != ThermalKind::power_law) return;
+    double rho = 0, T = 0;
+    local(P, T_state, rho, T);
+    rho_hint = rho;
+  }
 
   /// Density and temperature at pressure P with the ODE's temperature variable T_state.
   void local(double P, double T_state, double& rho, double& T) const {
@@ -113,10 +138,10 @@ struct LayerContext {
         break;
       case ThermalKind::power_law: {
         const double a = layer->thermal.exponent;
-        rho = power_law_density(eos, P, K, a, rho_hint > 0 ? rho_hint : eos.density(P, T_top),
-                                eos.name);
-        rho_hint = rho;
-        T = K * std::pow(rho, a);
+        // The anchor is the top's state by definition, so that T_top comes back exactly.
+        rho =
+            P == P_top ? rho_top : power_law_density(eos, P, T_top, rho_top, a, rho_hint, eos.name);
+        T = T_top * std::pow(rho / rho_top, a);
         break;
       }
     }
@@ -186,20 +211,48 @@ class Sweep {
   void rethrow(int status, const char* what, double r) {
     if (error) std::rethrow_exception(error);
     throw NumericalError(std::string("profile: ") + what + " failed (GSL status " +
-                         std::to_string(status) + ") at r = " + fmt(r) + " m for R = " +
-                         fmt(R_) + " m, M = " + fmt(M_) + " kg");
+                         std::to_string(status) + ") at r = " + fmt(r) + " m for R = " + fmt(R_) +
+                         " m, M = " + fmt(M_) + " kg");
   }
-  LayerContext make_context(std::size_t k, double P_top, double T_top) const {
+  LayerContext make_context(std::size_t k, double r_top, double P_top, double T_top) const {
     LayerContext ctx;
     ctx.layer = &spec_.layers[k];
     ctx.T_top = T_top;
     if (ctx.layer->thermal.kind == ThermalKind::power_law) {
       // K fixed at the layer's top: T_top = K rho_top^a (WoMa's power=a).
       const double rho_top = ctx.layer->eos.density(P_top, T_top);
-      ctx.K = T_top / std::pow(rho_top, ctx.layer->thermal.exponent);
+      const double a = ctx.layer->thermal.exponent;
+      ctx.K = T_top / std::pow(rho_top, a);
+      refuse_vapour_anchor(k, r_top, P_top, T_top, rho_top, ctx.K);
+      ctx.P_top = P_top;
+      ctx.rho_top = rho_top;
       ctx.rho_hint = rho_top;
     }
     return ctx;
+  }
+  /// A power law anchored on the vapour branch (top density below 10% of the reference, as
+  /// profile_check.hpp warns) holds no condensed layer: T = K rho^a would reach the vapour's
+  /// temperature times (rho_ref / rho_top)^a at the reference density. Refused with what to
+  /// change, instead of a body that swells to ten times its size or a root that fails.
+  void refuse_vapour_anchor(std::size_t k, double r_top, double P_top, double T_top, double rho_top,
+                            double K) const {
+    const LayerEos& eos = spec_.layers[k].eos;
+    const double rho_ref = eos.reference_density, a = spec_.layers[k].thermal.exponent;
+    if (!(rho_ref > 0) || !(rho_top < 0.1 * rho_ref) || !(a > 0)) return;
+    // The outer layer's top is the surface, whatever the radius; an inner top moves with the
+    // trial radius, so it is named by its pressure.
+    const std::string where = k + 1 == spec_.layers.size()
+                                  ? "the surface ("
+                                  : "the layer's top (r = " + fmt(r_top) + " m in a trial body, ";
+    throw InputError(
+        "layer " + std::to_string(k + 1) + " (" + eos.name + ")",
+        "power=" + fmt(a) + " cannot hold: at " + where + "P = " + fmt(P_top) +
+            " Pa, T = " + fmt(T_top) + " K) the EOS gives the vapour density " + fmt(rho_top) +
+            " kg/m^3, so T = K rho^" + fmt(a) + " anchored there reaches " +
+            fmt(K * std::pow(rho_ref, a)) + " K at the reference density " + fmt(rho_ref) +
+            " kg/m^3; lower the surface temperature, raise the surface pressure, or give this "
+            "layer its own profile (" +
+            eos.name + ":FRACTION:isothermal or :adiabatic)");
   }
   void sample_layer(const LayerContext& ctx, double r_top, const State& y_top, double r_bottom,
                     const State& y_bottom, bool innermost, std::size_t k, Profile& out);
@@ -285,10 +338,10 @@ Sweep::LayerEnd Sweep::integrate_layer(const LayerContext& ctx, double r_top, co
     const double r_prev = r;
     const State y_prev = y;
     error = nullptr;  // keep only the error of the last failure for the message
-    const int status =
-        gsl_odeiv2_evolve_apply(evolve.get(), control.get(), step.get(), &sys, &r, r_stop, &h,
-                                y.data());
+    const int status = gsl_odeiv2_evolve_apply(evolve.get(), control.get(), step.get(), &sys, &r,
+                                               r_stop, &h, y.data());
     if (status != GSL_SUCCESS) rethrow(status, "integration", r);
+    ctx.accept(std::exp(y[iLnP]), std::exp(y[iLnT]));
     if (y[iM] <= m_bottom) {
       double r_b = 0;
       const State y_b = henon_to_mass(ctx, r_prev, y_prev, m_bottom, r_b);
@@ -302,9 +355,8 @@ Sweep::LayerEnd Sweep::integrate_layer(const LayerContext& ctx, double r_top, co
   return {r, y, false, false};
 }
 
-void Sweep::sample_layer(const LayerContext& ctx, double r_top, const State& y_top,
-                         double r_bottom, const State& y_bottom, bool innermost, std::size_t k,
-                         Profile& out) {
+void Sweep::sample_layer(const LayerContext& ctx, double r_top, const State& y_top, double r_bottom,
+                         const State& y_bottom, bool innermost, std::size_t k, Profile& out) {
   // Uniform in r within a layer; intervals in proportion to the mean of the layer's share of
   // the radius and of the mass (so that a thick, light atmosphere does not starve the core of
   // rows), an even number (Simpson's rule applies layer by layer), at least 16.
@@ -312,11 +364,12 @@ void Sweep::sample_layer(const LayerContext& ctx, double r_top, const State& y_t
   const double share = 0.5 * (r_top - r_end) / R_ + 0.5 * spec_.layers[k].mass_fraction;
   int n = static_cast<int>(std::lround(spec_.rows * share));
   n = std::max(16, n + (n % 2));
+  ctx.rho_hint = ctx.rho_top;  // the integration starts again from the layer's top
   out.points.push_back(point(ctx, r_top, y_top, k));
   OdeParams op{this, &ctx};
   gsl_odeiv2_system sys{rhs_r, nullptr, NY, &op};
-  std::unique_ptr<gsl_odeiv2_driver, StepperDeleter> d(gsl_odeiv2_driver_alloc_y_new(
-      &sys, gsl_odeiv2_step_rk8pd, -1e-4 * R_, ode_abs, ode_rel));
+  std::unique_ptr<gsl_odeiv2_driver, StepperDeleter> d(
+      gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, -1e-4 * R_, ode_abs, ode_rel));
   double r = r_top;
   State y = y_top;
   for (int j = 1; j < n; ++j) {
@@ -325,6 +378,7 @@ void Sweep::sample_layer(const LayerContext& ctx, double r_top, const State& y_t
     error = nullptr;
     const int status = gsl_odeiv2_driver_apply(d.get(), &r, rj, y.data());
     if (status != GSL_SUCCESS) rethrow(status, "sampling", r);
+    ctx.accept(std::exp(y[iLnP]), std::exp(y[iLnT]));
     out.points.push_back(point(ctx, rj, y, k));
   }
   if (!innermost) {
@@ -360,7 +414,7 @@ double Sweep::run(Profile* out) {
   }
   for (std::size_t kk = n_layers; kk-- > 0;) {
     const double P_top = std::exp(y[iLnP]);
-    const LayerContext ctx = make_context(kk, P_top, T_actual);
+    const LayerContext ctx = make_context(kk, r, P_top, T_actual);
     y[iLnT] = std::log(T_actual);
     if (out) {
       out->layer_radii[kk] = r;
@@ -414,12 +468,11 @@ void check_spec(const ProfileSpec& spec) {
   if (spec.radius && !(*spec.radius > 0 && std::isfinite(*spec.radius)))
     throw InputError("radius", "must be positive and finite, got " + fmt(*spec.radius));
   if (!(spec.surface_pressure > 0 && std::isfinite(spec.surface_pressure)))
-    throw InputError("surface pressure",
-                     "must be positive (the profile integrates ln P), got " +
-                         fmt(spec.surface_pressure));
+    throw InputError("surface pressure", "must be positive (the profile integrates ln P), got " +
+                                             fmt(spec.surface_pressure));
   if (!(spec.surface_temperature > 0 && std::isfinite(spec.surface_temperature)))
-    throw InputError("surface temperature", "must be positive, got " +
-                                                fmt(spec.surface_temperature));
+    throw InputError("surface temperature",
+                     "must be positive, got " + fmt(spec.surface_temperature));
   if (!(spec.tolerance >= 1e-12 && spec.tolerance <= 1e-2))
     throw InputError("tolerance", "must be in [1e-12, 1e-2], got " + fmt(spec.tolerance));
   if (spec.rows < 16 || spec.rows > 10000000)
@@ -546,9 +599,8 @@ Profile solve_profile(const ProfileSpec& spec) {
   out.rho_center = c.rho;
   out.T_center = c.T;
   if (!(out.centre_mass_residual <= spec.tolerance))
-    throw NumericalError("profile: the mass left at the centre, " +
-                         fmt(out.centre_mass_residual) + " of the total, exceeds the tolerance " +
-                         fmt(spec.tolerance));
+    throw NumericalError("profile: the mass left at the centre, " + fmt(out.centre_mass_residual) +
+                         " of the total, exceeds the tolerance " + fmt(spec.tolerance));
   return out;
 }
 
@@ -571,8 +623,8 @@ ProfilePoint Profile::at(double r, int layer) const {
   if (first == last) throw InputError("profile", "no rows for layer " + std::to_string(layer));
   if (r <= first->r) return *first;
   if (r >= (last - 1)->r) return *(last - 1);
-  auto hi = std::lower_bound(first, last, r,
-                             [](const ProfilePoint& p, double x) { return p.r < x; });
+  auto hi =
+      std::lower_bound(first, last, r, [](const ProfilePoint& p, double x) { return p.r < x; });
   auto lo = hi - 1;
   const double w = (r - lo->r) / (hi->r - lo->r);
   ProfilePoint p = *lo;

@@ -27,6 +27,7 @@ LayerEos polytrope_eos(double K, double n, int material_id, std::string name) {
   };
   // Barotropic: temperature plays no part; keep it constant along the adiabat.
   eos.adiabatic_dT_dP = [](double, double) { return 0.0; };
+  eos.pressure = [K, n](double rho, double) { return K * std::pow(rho, 1.0 + 1.0 / n); };
   return eos;
 }
 
@@ -59,7 +60,8 @@ std::function<double(double P, double T)> adiabat_from_first_law(
     const double rho = density(P, T);
     const double u = internal_energy(rho, T);
     const double drho = 1e-6 * rho, dT = 1e-6 * T;
-    const double u_rho = (internal_energy(rho + drho, T) - internal_energy(rho - drho, T)) / (2 * drho);
+    const double u_rho =
+        (internal_energy(rho + drho, T) - internal_energy(rho - drho, T)) / (2 * drho);
     const double u_T = (internal_energy(rho, T + dT) - internal_energy(rho, T - dT)) / (2 * dT);
     const double p = pressure(rho, u);
     const double dP_drho_u = (pressure(rho + drho, u) - pressure(rho - drho, u)) / (2 * drho);

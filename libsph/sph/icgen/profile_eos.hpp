@@ -17,6 +17,9 @@ struct LayerEos {
   std::function<double(double P, double T)> density;
   /// Specific internal energy (J/kg) at density rho and temperature T. Required.
   std::function<double(double rho, double T)> internal_energy;
+  /// Pressure (Pa) at density rho and temperature T. Optional: power-law layers solve
+  /// P(rho, K rho^A) = P with it; a barotropic test EOS may leave it empty.
+  std::function<double(double rho, double T)> pressure;
   /// (dT/dP) along an isentrope (K/Pa) at (P, T). Only adiabatic layers call it; empty means
   /// the material offers no adiabats (the solver then refuses `adiabatic` for it).
   std::function<double(double P, double T)> adiabatic_dT_dP;

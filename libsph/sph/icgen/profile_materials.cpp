@@ -55,6 +55,9 @@ LayerEos layer_eos_from_material(const eos::Material& material) {
   eos.name = m->name.empty() ? eos::material_name(m->id) : m->name;
   eos.density = ContinuedDensity{m};
   eos.reference_density = m->rho_ref;
+  eos.pressure = [m](double rho, double T) {
+    return eos::material_pressure(*m, rho, eos::material_internal_energy(*m, rho, T));
+  };
   eos.internal_energy = [m](double rho, double T) {
     return eos::material_internal_energy(*m, rho, T);
   };
