@@ -1,7 +1,8 @@
-// The relax report's density criterion (relax.hpp, shell_density_quality): every shell of the
-// SEA layout but the outermost is checked, the interior ones and those next to the surface or
-// the core-mantle boundary alike; each particle is compared with its own material's profile; the
-// worst shell is the largest |mean error| among the checked ones. Checked on a placed Mars-mass
+// The relax report's shell densities (relax.hpp, shell_density_quality): the older count over
+// every shell of the SEA layout but the outermost, and the relax criterion over the interior
+// shells only (more than H from the surface and the layer boundaries), the others listed apart
+// by zone; each particle is compared with its own material's profile; the worst shell is the
+// largest |mean error| among those counted. Checked on a placed Mars-mass
 // body (iron 30%, granite) whose densities are set here to the profile's times known per-shell
 // factors.
 #include <gtest/gtest.h>
@@ -63,7 +64,8 @@ TEST(RelaxQuality, EveryShellButTheOutermostIsChecked) {
   EXPECT_EQ(q.shells_within, ns - 3);
   EXPECT_NEAR(q.worst_error, -0.02, 1e-4);
   EXPECT_EQ(q.worst_layer, 0);
-  ASSERT_EQ(q.error.size(), ns - 1);
+  ASSERT_EQ(q.error.size(), ns);  // every shell listed, the outermost too
+  EXPECT_NEAR(q.error[ns - 1], 0.5, 1e-4);
   EXPECT_NEAR(q.error[ns - 2], 0.011, 1e-4);
   // Only the outermost off: the criterion holds.
   std::vector<double> only_outer(ns, 0.0);
@@ -72,6 +74,41 @@ TEST(RelaxQuality, EveryShellButTheOutermostIsChecked) {
   const ShellQuality q2 = shell_density_quality(b.parts, b.profile, b.layout, 0.01, 1.897);
   EXPECT_EQ(q2.shells_within, q2.shells_checked);
   EXPECT_LT(std::abs(q2.worst_error), 1e-4);
+}
+
+TEST(RelaxQuality, TheCriterionCountsInteriorShellsOnly) {
+  Body b = make();
+  const std::size_t ns = b.layout.shells.size();
+  const double gamma = 1.897;  // Wendland C2 in 3D: H = 1.897 h
+  ShellQuality q0 = shell_density_quality(b.parts, b.profile, b.layout, 0.01, gamma);
+  ASSERT_EQ(q0.zone.size(), ns);
+  EXPECT_EQ(q0.zone[ns - 1], ShellZone::near_surface);
+  std::size_t interior = ns, boundary = ns, surface = ns;
+  for (std::size_t s = 0; s < ns; ++s) {
+    if (q0.zone[s] == ShellZone::interior && interior == ns) interior = s;
+    if (q0.zone[s] == ShellZone::near_boundary && boundary == ns) boundary = s;
+    if (q0.zone[s] == ShellZone::near_surface && surface == ns) surface = s;
+  }
+  ASSERT_LT(interior, ns);
+  ASSERT_LT(boundary, ns);
+  ASSERT_LT(surface, ns - 1);  // at least two shells within H of the surface at 5000 particles
+  // Surface and boundary shells off by 5%: the criterion still holds, the old count does not.
+  std::vector<double> err(ns, 0.0);
+  err[surface] = 0.05;
+  err[boundary] = -0.05;
+  set_densities(b, err);
+  const ShellQuality q1 = shell_density_quality(b.parts, b.profile, b.layout, 0.01, gamma);
+  EXPECT_TRUE(q1.interior_met());
+  EXPECT_LT(q1.shells_within, q1.shells_checked);
+  EXPECT_LT(std::abs(q1.interior_worst_error), 1e-4);
+  // One interior shell off by 1.5%: the criterion fails and names it.
+  err[interior] = 0.015;
+  set_densities(b, err);
+  const ShellQuality q2 = shell_density_quality(b.parts, b.profile, b.layout, 0.01, gamma);
+  EXPECT_FALSE(q2.interior_met());
+  EXPECT_EQ(q2.interior_within + 1, q2.interior_checked);
+  EXPECT_NEAR(q2.interior_worst_error, 0.015, 1e-4);
+  EXPECT_EQ(q2.interior_worst_layer, b.layout.shells[interior].layer);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 #include <system_error>
 
@@ -117,32 +118,42 @@ ShellQuality shell_density_quality(const Particles& p, const Profile& profile,
     sum_r[s] += r;
     ++count[s];
   }
-  double worst = -1;
-  for (std::size_t s = 0; s + 1 < ns; ++s) {
+  double worst = -1, worst_interior = -1;
+  for (std::size_t s = 0; s < ns; ++s) {
     if (count[s] == 0) continue;
     const double err = sum_sph[s] / sum_ref[s] - 1;
     const bool ok = std::abs(err) <= criterion;
-    ++q.shells_checked;
-    q.shells_within += ok;
-    q.radius.push_back(sum_r[s] / static_cast<double>(count[s]));
-    q.error.push_back(err);
-    q.layer.push_back(layout.shells[s].layer);
-    q.count.push_back(count[s]);
+    const double r_mean = sum_r[s] / static_cast<double>(count[s]);
     const double H = kernel_gamma * sum_h[s] / static_cast<double>(count[s]);
     const BodyShell& sh = layout.shells[s];
-    bool interior = profile.radius - sh.r_outer > H;
+    ShellZone zone = ShellZone::interior;
     for (std::size_t l = 0; l + 1 < profile.layer_radii.size(); ++l) {
       const double rb = profile.layer_radii[l];
-      if (sh.r_inner - H < rb && rb < sh.r_outer + H) interior = false;
+      if (sh.r_inner - H < rb && rb < sh.r_outer + H) zone = ShellZone::near_boundary;
     }
-    if (interior) {
+    if (s + 1 == ns || profile.radius - sh.r_outer <= H) zone = ShellZone::near_surface;
+    q.radius.push_back(r_mean);
+    q.error.push_back(err);
+    q.layer.push_back(sh.layer);
+    q.count.push_back(count[s]);
+    q.zone.push_back(zone);
+    if (zone == ShellZone::interior) {
       ++q.interior_checked;
       q.interior_within += ok;
+      if (std::abs(err) > worst_interior) {
+        worst_interior = std::abs(err);
+        q.interior_worst_error = err;
+        q.interior_worst_radius = r_mean;
+        q.interior_worst_layer = sh.layer;
+      }
     }
+    if (s + 1 == ns) continue;  // the outermost is listed, never counted (relax.hpp)
+    ++q.shells_checked;
+    q.shells_within += ok;
     if (std::abs(err) > worst) {
       worst = std::abs(err);
       q.worst_error = err;
-      q.worst_radius = sum_r[s] / static_cast<double>(count[s]);
+      q.worst_radius = r_mean;
       q.worst_layer = sh.layer;
     }
   }
@@ -253,9 +264,8 @@ RelaxReport relax_body(Particles& body, const Profile& profile, const BodyLayout
     for (auto& xi : x[k]) xi -= c[static_cast<std::size_t>(k)];
     std::fill(v[k].begin(), v[k].end(), 0.0);
   }
-  rep.rms_met = rep.rms_over_vesc() < o.rms_criterion;
-  rep.density_met =
-      rep.after.shells_checked > 0 && rep.after.shells_within == rep.after.shells_checked;
+  rep.rms_met = rep.rms_speed < o.rms_criterion * rep.rms_scale();
+  rep.density_met = rep.after.interior_met();
   rep.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return rep;
@@ -275,18 +285,20 @@ std::string format_relax_report(const RelaxReport& r, const RelaxOptions& o) {
     std::snprintf(b, sizeof b, "%s%.2e", hist.empty() ? "" : " ", h);
     hist += b;
   }
-  std::snprintf(b, sizeof b,
-                "icgen: relax: RMS speed / v_esc = %.3e (v_esc = %.4g km/s; criterion < %.3g: "
-                "%s); after each t_dyn: %s\n",
-                r.rms_over_vesc(), r.v_esc / 1e3, o.rms_criterion, r.rms_met ? "met" : "NOT met",
-                hist.c_str());
+  std::snprintf(
+      b, sizeof b,
+      "icgen: relax: RMS speed / v_esc = %.3e (v_esc = %.4g km/s); after each t_dyn: %s\n",
+      r.rms_over_vesc(), r.v_esc / 1e3, hist.c_str());
   s += b;
   if (r.sound_speed > 0) {
     std::snprintf(b, sizeof b,
-                  "icgen: relax: RMS speed / mean sound speed = %.3e (c = %.4g km/s, %.3g v_esc: "
-                  "for a body held up by pressure rather than gravity, the scale to judge by)\n",
+                  "icgen: relax: RMS speed / mean sound speed = %.3e (c = %.4g km/s = %.3g v_esc: "
+                  "%s)\n",
                   r.rms_over_sound_speed(), r.sound_speed / 1e3,
-                  r.v_esc > 0 ? r.sound_speed / r.v_esc : 0.0);
+                  r.v_esc > 0 ? r.sound_speed / r.v_esc : 0.0,
+                  r.pressure_supported()
+                      ? "held up by pressure rather than gravity, so stillness is judged by c"
+                      : "held up by gravity, so stillness is judged by v_esc");
     s += b;
   }
   const std::string est = scene::density_estimate_name(o.density_estimate);
@@ -306,10 +318,11 @@ std::string format_relax_report(const RelaxReport& r, const RelaxOptions& o) {
   shells("relaxed", est, r.after);
   if (o.density_estimate != scene::DensityEstimate::standard)
     shells("relaxed, for comparison", "standard", r.after_standard_sum);
-  // Every checked shell, so that the worst is never the only number seen.
-  auto table = [&](const ShellQuality& q) {
+  // Every shell of one zone, or all of them, so that the worst is never the only number seen.
+  auto table = [&](const ShellQuality& q, std::optional<ShellZone> only = std::nullopt) {
     std::string t;
     for (std::size_t k = 0; k < q.radius.size(); ++k) {
+      if (only && q.zone[k] != *only) continue;
       std::snprintf(b, sizeof b, "%s%.0f:%d:%+.2f", t.empty() ? "" : " ", q.radius[k] / 1e3,
                     q.layer[k], 100 * q.error[k]);
       t += b;
@@ -324,11 +337,28 @@ std::string format_relax_report(const RelaxReport& r, const RelaxOptions& o) {
   if (o.density_estimate != scene::DensityEstimate::standard)
     s += "icgen: relax: relaxed shell errors (r km:layer:%, standard estimate): " +
          table(r.after_standard_sum) + "\n";
+  // The relax criterion (relax.hpp), each part, then the shells kept out of it.
+  const ShellQuality& q = r.after;
   std::snprintf(b, sizeof b,
-                "icgen: relax: density criterion (every shell but the outermost, %s estimate): "
-                "%s\n",
-                est.c_str(), r.density_met ? "met" : "NOT met");
+                "icgen: relax: relax criterion: interior shells (> H from the surface and the "
+                "layer boundaries) within %.3g%% of the profile (%s estimate): %zu/%zu, worst "
+                "r = %.5g km (layer %d) %+.2f%%: %s; RMS speed %.3e %s < %.3g: %s\n",
+                100 * o.density_criterion, est.c_str(), q.interior_within, q.interior_checked,
+                q.interior_worst_radius / 1e3, q.interior_worst_layer, 100 * q.interior_worst_error,
+                r.density_met ? "met" : "NOT met",
+                r.rms_scale() > 0 ? r.rms_speed / r.rms_scale() : 0.0,
+                r.pressure_supported() ? "of the mean sound speed" : "of v_esc", o.rms_criterion,
+                r.rms_met ? "met" : "NOT met");
   s += b;
+  s += "icgen: relax: near the surface (within H: standard SPH's density deficit at a free "
+       "surface, a known limit, Kegerreis et al. 2019; not in the criterion; r km:layer:%): " +
+       table(q, ShellZone::near_surface) + "\n";
+  const std::string boundary = table(q, ShellZone::near_boundary);
+  if (!boundary.empty())
+    s += "icgen: relax: near a layer boundary (within H; not in the criterion; r km:layer:%): " +
+         boundary + "\n";
+  s += std::string("icgen: relax: relax criterion: ") + (r.criterion_met() ? "met" : "NOT met") +
+       "\n";
   return s;
 }
 

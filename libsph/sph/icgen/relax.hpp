@@ -24,22 +24,27 @@
 // A body relaxed so is in equilibrium for that scheme: evolve it with the same one
 // (samples/giant-impact/scene.toml does).
 //
-// Quality (the issue's criteria, measured, never enforced here):
-//  - RMS speed at the end of settling over the escape speed sqrt(2 G M / R): below 1%. Also
-//    reported: the RMS speed over the body's mass-weighted mean sound speed. A small body is
-//    held up by pressure, not gravity (v_esc << c: 5 m/s against 1.7 km/s for a 5 km ice
-//    body), and the particle noise that settling leaves scales with c, so for it the sound
-//    speed is the scale to judge stillness by;
-//  - per shell of the body's SEA layout (plan_body_shells: each layer cut into shells about one
-//    particle spacing thick, boundaries r_inner < r <= r_outer that enclose whole numbers of
-//    particles and never straddle a layer boundary), except the outermost: the mean SPH density
-//    of the particles whose radius about the centre of mass lies in the shell (a particle
-//    beyond the last boundary counts in the outermost shell) against the mean profile density
-//    at those radii, each on its own material's side of a layer boundary: within 1%. Every
-//    shell holding particles is checked, the interior ones and those next to the surface or a
-//    layer boundary alike; the worst is the largest |error| among them. "SPH density" is the
-//    density the run's scheme gives (the snapshot's Densities): the interface estimate by
-//    default; the report also gives the standard kernel sum on the same particles.
+// Quality: the relax criterion (PRODUCT.md, the product decision of issue 6), measured and
+// reported, never enforced here:
+//  - density: per shell of the body's SEA layout (plan_body_shells: each layer cut into shells
+//    about one particle spacing thick, boundaries r_inner < r <= r_outer that enclose whole
+//    numbers of particles and never straddle a layer boundary), the mean SPH density of the
+//    particles whose radius about the centre of mass lies in the shell (a particle beyond the
+//    last boundary counts in the outermost shell) against the mean profile density at those
+//    radii, each on its own material's side of a layer boundary. Every shell more than one
+//    kernel support H (its particles' mean) from the free surface and from every layer
+//    boundary ("interior") must be within 1%. The shells within H of the surface are listed
+//    apart with their deviation: standard SPH's known deficit at a free surface (Kegerreis et
+//    al. 2019 show the same), not a failure; those within H of a layer boundary are listed
+//    apart too. "SPH density" is the density the run's scheme gives (the snapshot's
+//    Densities): the interface estimate by default; the report also gives the standard kernel
+//    sum on the same particles.
+//  - stillness: the RMS speed at the end of settling below 1% of the escape speed
+//    sqrt(2 G M / R), or of the body's mass-weighted mean sound speed when that is larger (a
+//    body held up by pressure rather than gravity: 5 m/s escape speed against 1.7 km/s sound
+//    speed for a 5 km ice body, and the particle noise settling leaves scales with c).
+// The older count over every shell but the outermost stays in the report ("placed:" and
+// "relaxed:" lines) for comparison.
 #include <cstddef>
 #include <filesystem>
 #include <functional>
@@ -62,13 +67,18 @@ struct RelaxOptions {
   double cfl = 0.2;                      ///< SWIFT's planetary settling value (VALIDATION.md)
   double av_alpha = 1.0, av_beta = 2.0;  ///< Monaghan (1992), Balsara on (sphrun's defaults)
   double opening_angle = 0.5;
-  double rms_criterion = 0.01;      ///< RMS speed / v_esc
-  double density_criterion = 0.01;  ///< |mean SPH density / profile - 1| per shell
+  double rms_criterion = 0.01;      ///< RMS speed / v_esc (or / mean c, pressure-supported)
+  double density_criterion = 0.01;  ///< |mean SPH density / profile - 1| per interior shell
   /// [hydro] density_estimate of the settling run (interface.hpp).
   scene::DensityEstimate density_estimate = scene::DensityEstimate::interface;
   bool progress = true;  ///< sphrun-style progress lines on standard error
   std::string work_dir;  ///< empty: a fresh folder under the system's temp path
 };
+
+/// Where a shell sits for the relax criterion: more than H from the surface and every layer
+/// boundary, within H of the surface (the outermost shell always), or within H of a layer
+/// boundary.
+enum class ShellZone { interior, near_surface, near_boundary };
 
 struct ShellQuality {
   std::size_t shells_checked = 0;    ///< every shell holding particles, but the outermost
@@ -78,11 +88,17 @@ struct ShellQuality {
   double worst_error = 0;            ///< signed mean density error of the worst shell
   double worst_radius = 0;           ///< its particles' radius, m
   int worst_layer = 0;
-  /// Per checked shell, innermost first: its particles' mean radius (m), layer, signed error,
-  /// number of particles.
+  /// The worst interior shell: signed error, radius (m), layer.
+  double interior_worst_error = 0, interior_worst_radius = 0;
+  int interior_worst_layer = 0;
+  /// Per shell holding particles (the outermost included), innermost first: its particles'
+  /// mean radius (m), layer, signed error, number of particles, zone.
   std::vector<double> radius, error;
   std::vector<int> layer;
   std::vector<std::size_t> count;
+  std::vector<ShellZone> zone;
+  /// Every interior shell within the criterion (and at least one interior shell).
+  bool interior_met() const { return interior_checked > 0 && interior_within == interior_checked; }
   double fraction() const {
     return shells_checked ? static_cast<double>(shells_within) / static_cast<double>(shells_checked)
                           : 0.0;
@@ -110,7 +126,13 @@ struct RelaxReport {
   double particle_steps = 0;
   double rms_over_vesc() const { return v_esc > 0 ? rms_speed / v_esc : 0.0; }
   double rms_over_sound_speed() const { return sound_speed > 0 ? rms_speed / sound_speed : 0.0; }
+  /// Held up by pressure rather than gravity: the mean sound speed exceeds the escape speed.
+  bool pressure_supported() const { return sound_speed > v_esc; }
+  /// The speed stillness is judged by: v_esc, or the mean sound speed if pressure-supported.
+  double rms_scale() const { return pressure_supported() ? sound_speed : v_esc; }
+  /// The relax criterion's two parts (relax.hpp) and the whole.
   bool rms_met = false, density_met = false;
+  bool criterion_met() const { return rms_met && density_met; }
 };
 
 /// A Morton-sorted copy of `body` with the SPH density (what sphrun's first step would see)
