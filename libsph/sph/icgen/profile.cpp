@@ -42,7 +42,7 @@
 #include <string>
 
 #include "sph/core/error.hpp"
-#include "sph/core/root.hpp"
+#include "sph/icgen/profile_layer.hpp"
 
 namespace sph::icgen {
 namespace {
@@ -70,92 +70,11 @@ std::string fmt(double x) {
   return buf;
 }
 
-/// Density of a power-law layer at pressure P: the root of P(rho, K rho^a) = P, one equation
-/// in rho alone (WoMa solves the same one by bisection). The root taken is the one that
-/// continues the profile: from `hint`, the density of the last accepted step, a bracket grows
-/// geometrically towards the sign change, then Brent in ln rho. (The nested form
-/// rho = density(P, K rho^a), iterated, ran away as soon as a trial temperature had no
-/// condensed root: power = 2 from a granite surface.) A barotropic test EOS without `pressure`
-/// does not depend on T: density(P, T(hint)) is its answer. T = T_top (rho/rho_top)^a is
-/// K rho^a with K = T_top / rho_top^a.
-double power_law_density(const LayerEos& eos, double P, double T_top, double rho_top, double a,
-                         double hint, const std::string& name) {
-  auto T_at = [&](double rho) { return T_top * std::pow(rho / rho_top, a); };
-  if (!eos.pressure) return eos.density(P, T_at(hint));
-  auto g = [&](double x) {
-    const double rho = std::exp(x);
-    return eos.pressure(rho, T_at(rho)) - P;
-  };
-  double x0 = std::log(hint), g0 = g(x0);
-  if (g0 == 0) return hint;
-  // Denser when the pressure is short, lighter when it is over.
-  const double direction = g0 < 0 ? 1.0 : -1.0;
-  double step = 1e-3;
-  for (int it = 0; it < 60; ++it, step *= 2) {
-    const double x1 = x0 + direction * step;
-    const double g1 = g(x1);
-    if (!std::isfinite(g1)) break;
-    if ((g1 < 0) != (g0 < 0) || g1 == 0) {
-      if (g1 == 0) return std::exp(x1);
-      return std::exp(brent_root(g, std::min(x0, x1), std::max(x0, x1),
-                                 "profile: power-law density of layer '" + name + "'", 1e-14));
-    }
-    x0 = x1;
-    g0 = g1;
-  }
-  throw NumericalError("profile: power-law temperature T = K rho^" + fmt(a) + " of layer '" + name +
-                       "' gives no density at P = " + fmt(P) + " Pa (searched from " + fmt(hint) +
-                       " to " + fmt(std::exp(x0)) + " kg/m^3)");
-}
-
-struct LayerContext {
-  const ProfileLayer* layer = nullptr;
-  double T_top = 0, K = 0;
-  double P_top = 0, rho_top = 0;  ///< a power-law layer's anchor
-  /// The density of the last accepted step of a power-law layer: where its root search starts
-  /// (rejected trial stages must not move it).
-  mutable double rho_hint = 0;
-
-  /// Marks the state (P, T_state) as accepted by the integration.
-  void accept(double P, double T_state) const {
-    if (layer->thermal.kind != ThermalKind::power_law) return;
-    double rho = 0, T = 0;
-    local(P, T_state, rho, T);
-    rho_hint = rho;
-  }
-
-  /// Density and temperature at pressure P with the ODE's temperature variable T_state.
-  void local(double P, double T_state, double& rho, double& T) const {
-    const LayerEos& eos = layer->eos;
-    switch (layer->thermal.kind) {
-      case ThermalKind::isothermal:
-        T = T_top;
-        rho = eos.density(P, T);
-        break;
-      case ThermalKind::adiabatic:
-        T = T_state;
-        rho = eos.density(P, T);
-        break;
-      case ThermalKind::power_law: {
-        const double a = layer->thermal.exponent;
-        // The anchor is the top's state by definition, so that T_top comes back exactly.
-        rho =
-            P == P_top ? rho_top : power_law_density(eos, P, T_top, rho_top, a, rho_hint, eos.name);
-        T = T_top * std::pow(rho / rho_top, a);
-        break;
-      }
-    }
-    if (!(rho > 0) || !std::isfinite(rho))
-      throw NumericalError("profile: layer '" + eos.name + "' gives density " + fmt(rho) +
-                           " at P = " + fmt(P) + " Pa, T = " + fmt(T) + " K");
-  }
-};
-
 class Sweep;
 
 struct OdeParams {
   Sweep* sweep;
-  const LayerContext* ctx;
+  const LayerRelation* ctx;
 };
 
 /// One inward integration for a trial (R, M).
@@ -171,7 +90,7 @@ class Sweep {
   std::exception_ptr error;
 
   /// dy/dr.
-  int derivs_r(const LayerContext& ctx, double r, const double y[], double f[]) {
+  int derivs_r(const LayerRelation& ctx, double r, const double y[], double f[]) {
     try {
       const double m = y[iM] * M_;
       const double P = std::exp(y[iLnP]);
@@ -204,9 +123,9 @@ class Sweep {
     bool hopeless;        ///< stopped early: far too much mass left (residual > 0)
   };
 
-  LayerEnd integrate_layer(const LayerContext& ctx, double r_top, const State& y_top,
+  LayerEnd integrate_layer(const LayerRelation& ctx, double r_top, const State& y_top,
                            double m_bottom, double r_stop);
-  State henon_to_mass(const LayerContext& ctx, double r0, const State& y0, double m_target,
+  State henon_to_mass(const LayerRelation& ctx, double r0, const State& y0, double m_target,
                       double& r_out);
   void rethrow(int status, const char* what, double r) {
     if (error) std::rethrow_exception(error);
@@ -214,20 +133,10 @@ class Sweep {
                          std::to_string(status) + ") at r = " + fmt(r) + " m for R = " + fmt(R_) +
                          " m, M = " + fmt(M_) + " kg");
   }
-  LayerContext make_context(std::size_t k, double r_top, double P_top, double T_top) const {
-    LayerContext ctx;
-    ctx.layer = &spec_.layers[k];
-    ctx.T_top = T_top;
-    if (ctx.layer->thermal.kind == ThermalKind::power_law) {
-      // K fixed at the layer's top: T_top = K rho_top^a (WoMa's power=a).
-      const double rho_top = ctx.layer->eos.density(P_top, T_top);
-      const double a = ctx.layer->thermal.exponent;
-      ctx.K = T_top / std::pow(rho_top, a);
-      refuse_vapour_anchor(k, r_top, P_top, T_top, rho_top, ctx.K);
-      ctx.P_top = P_top;
-      ctx.rho_top = rho_top;
-      ctx.rho_hint = rho_top;
-    }
+  LayerRelation make_context(std::size_t k, double r_top, double P_top, double T_top) const {
+    const LayerRelation ctx = LayerRelation::anchored(spec_.layers[k], P_top, T_top);
+    if (ctx.layer->thermal.kind == ThermalKind::power_law)
+      refuse_vapour_anchor(k, r_top, P_top, T_top, ctx.rho_top, ctx.K);
     return ctx;
   }
   /// A power law anchored on the vapour branch (top density below 10% of the reference, as
@@ -254,9 +163,9 @@ class Sweep {
             "layer its own profile (" +
             eos.name + ":FRACTION:isothermal or :adiabatic)");
   }
-  void sample_layer(const LayerContext& ctx, double r_top, const State& y_top, double r_bottom,
+  void sample_layer(const LayerRelation& ctx, double r_top, const State& y_top, double r_bottom,
                     const State& y_bottom, bool innermost, std::size_t k, Profile& out);
-  ProfilePoint point(const LayerContext& ctx, double r, const State& y, std::size_t k) const {
+  ProfilePoint point(const LayerRelation& ctx, double r, const State& y, std::size_t k) const {
     ProfilePoint p;
     p.r = r;
     p.m = y[iM] * M_;
@@ -305,7 +214,7 @@ struct StepperDeleter {
   void operator()(gsl_odeiv2_driver* d) const { gsl_odeiv2_driver_free(d); }
 };
 
-State Sweep::henon_to_mass(const LayerContext& ctx, double r0, const State& y0, double m_target,
+State Sweep::henon_to_mass(const LayerRelation& ctx, double r0, const State& y0, double m_target,
                            double& r_out) {
   HenonParams hp{{this, &ctx}, R_};
   gsl_odeiv2_system sys{rhs_m, nullptr, NY, &hp};
@@ -321,7 +230,7 @@ State Sweep::henon_to_mass(const LayerContext& ctx, double r0, const State& y0, 
   return {m_target, z[1], z[2], z[3]};
 }
 
-Sweep::LayerEnd Sweep::integrate_layer(const LayerContext& ctx, double r_top, const State& y_top,
+Sweep::LayerEnd Sweep::integrate_layer(const LayerRelation& ctx, double r_top, const State& y_top,
                                        double m_bottom, double r_stop) {
   OdeParams op{this, &ctx};
   gsl_odeiv2_system sys{rhs_r, nullptr, NY, &op};
@@ -355,8 +264,9 @@ Sweep::LayerEnd Sweep::integrate_layer(const LayerContext& ctx, double r_top, co
   return {r, y, false, false};
 }
 
-void Sweep::sample_layer(const LayerContext& ctx, double r_top, const State& y_top, double r_bottom,
-                         const State& y_bottom, bool innermost, std::size_t k, Profile& out) {
+void Sweep::sample_layer(const LayerRelation& ctx, double r_top, const State& y_top,
+                         double r_bottom, const State& y_bottom, bool innermost, std::size_t k,
+                         Profile& out) {
   // Uniform in r within a layer; intervals in proportion to the mean of the layer's share of
   // the radius and of the mass (so that a thick, light atmosphere does not starve the core of
   // rows), an even number (Simpson's rule applies layer by layer), at least 16.
@@ -414,7 +324,7 @@ double Sweep::run(Profile* out) {
   }
   for (std::size_t kk = n_layers; kk-- > 0;) {
     const double P_top = std::exp(y[iLnP]);
-    const LayerContext ctx = make_context(kk, r, P_top, T_actual);
+    const LayerRelation ctx = make_context(kk, r, P_top, T_actual);
     y[iLnT] = std::log(T_actual);
     if (out) {
       out->layer_radii[kk] = r;
