@@ -7,10 +7,11 @@
 
 #include "sph/app/program.hpp"
 #include "sph/app/subcommands.hpp"
-#include "sph/icgen/profile_check.hpp"
 #include "sph/icgen/profile.hpp"
+#include "sph/icgen/profile_check.hpp"
 #include "sph/icgen/profile_options.hpp"
 #include "sph/icgen/profile_output.hpp"
+#include "sph/icgen/spin_profile.hpp"
 #include "sph/io/atomic_file.hpp"
 
 namespace {
@@ -25,8 +26,9 @@ void emit(const std::string& target, const std::string& text) {
 
 sph::app::Subcommand profile_command("icgen", [](CLI::App& parent) {
   auto* cmd = parent.add_subcommand(
-      "profile", "hydrostatic layered body: CSV r,m_enc,rho,P,T,u,material_id (SI, centre "
-                 "first) and an optional JSON summary");
+      "profile",
+      "hydrostatic layered body: CSV r,m_enc,rho,P,T,u,material_id (SI, centre "
+      "first) and an optional JSON summary");
   auto options = std::make_shared<sph::icgen::ProfileOptions>();
   auto output = std::make_shared<std::string>("-");
   auto summary = std::make_shared<std::string>();
@@ -37,8 +39,25 @@ sph::app::Subcommand profile_command("icgen", [](CLI::App& parent) {
     const sph::icgen::ProfileSpec spec = options->spec();
     const sph::icgen::Profile p = sph::icgen::solve_profile(spec);
     for (const auto& w : sph::icgen::profile_warnings(p, spec)) sph::app::warn("icgen", w);
-    emit(*output, sph::icgen::profile_csv(p));
-    if (!summary->empty()) emit(*summary, sph::icgen::profile_summary_json(p, spec));
+    if (const auto period = options->spin_period()) {
+      sph::icgen::SpinOptions so;
+      so.period = *period;
+      const sph::icgen::SpinProfile sp = sph::icgen::solve_spin_profile(spec, p, so);
+      emit(*output, sph::icgen::spin_profile_csv(sp));
+      if (!summary->empty()) emit(*summary, sph::icgen::spin_profile_summary_json(sp, spec));
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "icgen: profile: spinning with period %.6g h: equatorial radius %.6g km, "
+                    "polar %.6g km, flattening %.4g, J2 %.4g, L = %.4g kg m^2/s (%d iterations, "
+                    "equator-pole potential mismatch %.1e)\n",
+                    sp.period / 3600, sp.equatorial_radius / 1e3, sp.polar_radius / 1e3,
+                    sp.flattening, sp.J2, sp.angular_momentum, sp.iterations,
+                    sp.potential_mismatch);
+      std::cerr << line;
+    } else {
+      emit(*output, sph::icgen::profile_csv(p));
+      if (!summary->empty()) emit(*summary, sph::icgen::profile_summary_json(p, spec));
+    }
     char line[256];
     std::snprintf(line, sizeof line,
                   "icgen: profile: M = %.6g kg, R = %.6g km, P_c = %.4g Pa, |m(0)|/M = %.1e "

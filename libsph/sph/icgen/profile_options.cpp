@@ -57,17 +57,25 @@ void add_profile_options(CLI::App& cmd, ProfileOptions& o) {
   cmd.add_option("--profile-rows", o.rows, "about this many rows in the profile (>= 16)");
   cmd.add_option("--tolerance", o.tolerance,
                  "relative accuracy of the root: mass left at the centre |m(0)|/M");
+  cmd.add_option("--spin-period", o.spin_period_hours,
+                 "hours: a uniformly rotating body about z, its layers equipotential spheroids "
+                 "(WoMa's spinning-planet method)");
+}
+
+std::optional<double> ProfileOptions::spin_period() const {
+  if (!spin_period_hours) return std::nullopt;
+  return positive(*spin_period_hours, "--spin-period") * 3600.0;
 }
 
 ProfileSpec ProfileOptions::spec() const {
   ProfileSpec s;
   if (!mass && !radius) throw UsageError("give --mass or --radius");
   if (mass) {
-    s.mass = positive(*mass, "--mass") *
-             (mass_unit == "earth" ? constants::earth_mass : 1.0);
+    s.mass = positive(*mass, "--mass") * (mass_unit == "earth" ? constants::earth_mass : 1.0);
   } else {
-    const double unit =
-        radius_unit == "km" ? 1e3 : radius_unit == "earth" ? constants::earth_radius : 1.0;
+    const double unit = radius_unit == "km"      ? 1e3
+                        : radius_unit == "earth" ? constants::earth_radius
+                                                 : 1.0;
     s.radius = positive(*radius, "--radius") * unit;
   }
   s.surface_pressure = positive(surface_pressure, "--surface-pressure");

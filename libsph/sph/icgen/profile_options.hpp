@@ -6,6 +6,7 @@
 //   --surface-pressure Pa  --surface-temperature K  --thermal isothermal|power=A|adiabatic
 //   --eos-table MATERIAL=PATH (repeated: tabulated materials, e.g. sesame_iron=iron.txt)
 //   --profile-rows N  --tolerance X
+//   --spin-period HOURS (a uniformly rotating body, spin_profile.hpp)
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
@@ -27,6 +28,10 @@ struct ProfileOptions {
   std::vector<std::string> tables;  ///< MATERIAL=PATH, for SESAME-style materials
   int rows = 1000;
   double tolerance = 1.0e-6;
+  std::optional<double> spin_period_hours;  ///< absent: a non-rotating body
+
+  /// The spin period in seconds, checked (> 0, finite); absent without --spin-period.
+  std::optional<double> spin_period() const;
 
   /// The solver's spec with real materials (profile_materials.hpp). Throws InputError naming
   /// the option and its value for bad input (unknown material, fractions, negative mass, a

@@ -34,17 +34,62 @@ std::string json_string(const std::string& text) {
 
 }  // namespace
 
-std::string profile_csv(const Profile& profile) {
-  std::string out = "r,m_enc,rho,P,T,u,material_id\n";
-  out.reserve(out.size() + profile.points.size() * 128);
-  for (const auto& p : profile.points) {
+namespace {
+
+std::string csv(const Profile& profile, const SpinProfile* spin) {
+  std::string out = "r,m_enc,rho,P,T,u,material_id";
+  out += spin ? ",r_equatorial,r_polar\n" : "\n";
+  out.reserve(out.size() + profile.points.size() * 160);
+  for (std::size_t i = 0; i < profile.points.size(); ++i) {
+    const auto& p = profile.points[i];
     out += num(p.r, 15) + ',' + num(p.m, 15) + ',' + num(p.rho, 15) + ',' + num(p.P, 15) + ',' +
-           num(p.T, 15) + ',' + num(p.u, 15) + ',' + std::to_string(p.material_id) + '\n';
+           num(p.T, 15) + ',' + num(p.u, 15) + ',' + std::to_string(p.material_id);
+    if (spin) out += ',' + num(spin->equatorial[i], 15) + ',' + num(spin->polar[i], 15);
+    out += '\n';
   }
   return out;
 }
 
+/// The summary's keys without the closing brace (`more` keys follow).
+std::string summary(const Profile& p, const ProfileSpec& spec, bool more);
+
+}  // namespace
+
+std::string profile_csv(const Profile& profile) {
+  return csv(profile, nullptr);
+}
+
+std::string spin_profile_csv(const SpinProfile& profile) {
+  return csv(profile.equivalent, &profile);
+}
+
 std::string profile_summary_json(const Profile& p, const ProfileSpec& spec) {
+  return summary(p, spec, false) + "}\n";
+}
+
+std::string spin_profile_summary_json(const SpinProfile& sp, const ProfileSpec& spec) {
+  std::string s = summary(sp.equivalent, spec, true);
+  auto key = [&s](const char* k, const std::string& v, bool last = false) {
+    s += std::string("  \"") + k + "\": " + v + (last ? "\n" : ",\n");
+  };
+  key("spin_period", num(sp.period, 17));
+  key("angular_velocity", num(sp.angular_velocity, 17));
+  key("equatorial_radius", num(sp.equatorial_radius, 17));
+  key("polar_radius", num(sp.polar_radius, 17));
+  key("flattening", num(sp.flattening, 17));
+  key("J2", num(sp.J2, 17));
+  key("polar_moment_of_inertia", num(sp.polar_moment_of_inertia, 17));
+  key("angular_momentum", num(sp.angular_momentum, 17));
+  key("layer_equatorial_radii", json_array(sp.layer_equatorial_radii));
+  key("layer_polar_radii", json_array(sp.layer_polar_radii));
+  key("spin_iterations", std::to_string(sp.iterations));
+  key("spin_potential_mismatch", num(sp.potential_mismatch, 17), true);
+  return s + "}\n";
+}
+
+namespace {
+
+std::string summary(const Profile& p, const ProfileSpec& spec, bool more) {
   std::string s = "{\n";
   auto key = [&s](const char* k, const std::string& v, bool last = false) {
     s += std::string("  \"") + k + "\": " + v + (last ? "\n" : ",\n");
@@ -75,8 +120,10 @@ std::string profile_summary_json(const Profile& p, const ProfileSpec& spec) {
               ", \"thermal\": " + json_string(to_string(l.thermal)) +
               ", \"outer_radius\": " + num(p.layer_radii.at(k), 17) + "}";
   }
-  key("layers", layers + "]", true);
-  return s + "}\n";
+  key("layers", layers + "]", !more);
+  return s;
 }
+
+}  // namespace
 
 }  // namespace sph::icgen

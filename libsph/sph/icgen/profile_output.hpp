@@ -5,6 +5,7 @@
 #include <string>
 
 #include "sph/icgen/profile.hpp"
+#include "sph/icgen/spin_profile.hpp"
 
 namespace sph::icgen {
 
@@ -19,5 +20,15 @@ std::string profile_csv(const Profile& profile);
 /// ode_absolute_tolerance, root_iterations, surface_pressure, surface_temperature, rows, and
 /// layers [{material, material_id, mass_fraction, thermal, outer_radius}]. SI, 17 digits.
 std::string profile_summary_json(const Profile& profile, const ProfileSpec& spec);
+
+/// A spinning body's table: the spherical-equivalent rows (r is the level surface's
+/// volume-equivalent radius) with two columns added at the end, `r_equatorial,r_polar`.
+std::string spin_profile_csv(const SpinProfile& profile);
+
+/// The summary of the spherical equivalent (radius and layer_radii volume-equivalent), then
+/// spin_period (s), angular_velocity, equatorial_radius, polar_radius, flattening, J2,
+/// polar_moment_of_inertia, angular_momentum, layer_equatorial_radii, layer_polar_radii,
+/// spin_iterations, spin_potential_mismatch.
+std::string spin_profile_summary_json(const SpinProfile& profile, const ProfileSpec& spec);
 
 }  // namespace sph::icgen

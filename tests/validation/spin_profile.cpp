@@ -1,0 +1,149 @@
+// Spinning bodies (spin_profile.hpp) against truth: the Maclaurin spheroid for a uniform body
+// (exact for the method, see spin_profile.cpp), the spherical profile at vanishing spin, and
+// Clairaut's first-order relation between J2, flattening and spin for a layered body.
+#include "sph/icgen/spin_profile.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "sph/core/constants.hpp"
+#include "sph/core/error.hpp"
+#include "sph/core/root.hpp"
+#include "sph/icgen/profile.hpp"
+#include "sph/icgen/profile_materials.hpp"
+
+namespace {
+
+using namespace sph::icgen;
+namespace constants = sph::constants;
+
+/// Maclaurin's relation q(e) = Omega^2 / (pi G rho) (Chandrasekhar 1969, ch. 5, eq. 3).
+double maclaurin_q(double e) {
+  const double e2 = e * e, r = std::sqrt(1 - e2);
+  return 2 * r * (3 - 2 * e2) * std::asin(e) / (e2 * e) - 6 * (1 - e2) / e2;
+}
+
+ProfileSpec uniform_body(double rho) {
+  ProfileSpec spec;
+  spec.layers = {ProfileLayer{incompressible_eos(rho), 1.0, Thermal{}}};
+  spec.mass = 1e21;
+  spec.rows = 400;
+  return spec;
+}
+
+ProfileSpec earth_iron_granite() {
+  ProfileSpec spec;
+  spec.layers = {ProfileLayer{builtin_layer_eos(100, "iron"), 0.3, Thermal{}},
+                 ProfileLayer{builtin_layer_eos(101, "granite"), 0.7, Thermal{}}};
+  spec.mass = constants::earth_mass;
+  return spec;
+}
+
+TEST(SpinProfile, UniformBodyIsTheMaclaurinSpheroid) {
+  // The bound is 1% in the eccentricity; the method represents a Maclaurin spheroid
+  // exactly, so the eccentricity is held to 1e-6 (the iteration stops at 1e-11 of the
+  // potential; measured 1e-9 to 1e-8).
+  const double rho = 3000;
+  const ProfileSpec spec = uniform_body(rho);
+  const Profile sphere = solve_profile(spec);
+  for (double e_true : {0.2, 0.4, 0.6, 0.8}) {
+    const double q = maclaurin_q(e_true);
+    SpinOptions o;
+    o.period = 2 * constants::pi / std::sqrt(q * constants::pi * spec.gravitational_constant * rho);
+    const SpinProfile sp = solve_spin_profile(spec, sphere, o);
+    const double e = std::sqrt(1 - std::pow(sp.polar_radius / sp.equatorial_radius, 2));
+    EXPECT_NEAR(e / e_true, 1.0, 1e-6) << "q = " << q;
+    // Volume (and mass) of the uniform body unchanged: a^2 c = R^3.
+    EXPECT_NEAR(
+        sp.equatorial_radius * sp.equatorial_radius * sp.polar_radius / std::pow(sphere.radius, 3),
+        1.0, 1e-9);
+    // J2 of a homogeneous spheroid: (a^2 - c^2) / (5 a^2) = e^2 / 5.
+    EXPECT_NEAR(sp.J2, e_true * e_true / 5, 1e-6 * e_true * e_true);
+  }
+}
+
+TEST(SpinProfile, VanishingSpinGivesTheSphericalProfile) {
+  // Period 1e6 h: q ~ 1e-12. The homogeneous shells reproduce the spherical ODE solution to
+  // their second-order discretisation error, ~ (dr/R)^2 ~ 1e-6 on 1000 rows (measured
+  // 3.6e-7 to 1.1e-6).
+  const ProfileSpec spec = earth_iron_granite();
+  const Profile sphere = solve_profile(spec);
+  SpinOptions o;
+  o.period = 1e6 * 3600;
+  const SpinProfile sp = solve_spin_profile(spec, sphere, o);
+  EXPECT_NEAR(sp.equivalent.radius / sphere.radius, 1.0, 3e-6);
+  EXPECT_NEAR(sp.equivalent.layer_radii[0] / sphere.layer_radii[0], 1.0, 3e-6);
+  EXPECT_NEAR(sp.equivalent.P_center / sphere.P_center, 1.0, 3e-6);
+  EXPECT_NEAR(sp.equivalent.rho_center / sphere.rho_center, 1.0, 3e-6);
+  EXPECT_NEAR(sp.equivalent.moment_of_inertia_factor / sphere.moment_of_inertia_factor, 1.0, 3e-6);
+  EXPECT_LT(sp.flattening, 1e-9);
+}
+
+TEST(SpinProfile, LayeredEarthFollowsClairautAndKeepsItsMass) {
+  // Clairaut's theorem to first order in the flattening (Jeffreys 1970; Murray & Dermott
+  // 1999, eq. 4.51): J2 = (2 f - m) / 3, m = Omega^2 a^3 / (G M), for any density profile.
+  // The neglected terms are O(f^2) against J2 ~ f: a relative bound of 3 f.
+  const ProfileSpec spec = earth_iron_granite();
+  const Profile sphere = solve_profile(spec);
+  for (double hours : {24.0, 10.0}) {
+    SpinOptions o;
+    o.period = hours * 3600;
+    const SpinProfile sp = solve_spin_profile(spec, sphere, o);
+    const double Omega = 2 * constants::pi / o.period, a = sp.equatorial_radius;
+    const double m = Omega * Omega * a * a * a / (spec.gravitational_constant * *spec.mass);
+    const double clairaut = (2 * sp.flattening - m) / 3;
+    EXPECT_NEAR(sp.J2 / clairaut, 1.0, 3 * sp.flattening) << hours << " h";
+    // Lagrangian shells: mass and the core's fraction exact.
+    EXPECT_DOUBLE_EQ(sp.equivalent.points.back().m, *spec.mass);
+    double m_core = 0;
+    for (const auto& p : sp.equivalent.points)
+      if (p.layer == 0) m_core = std::max(m_core, p.m);
+    EXPECT_NEAR(m_core / *spec.mass, 0.3, 1e-12);
+    // Every layer boundary and the surface flattened, the surface more than the core
+    // (Clairaut: flattening grows outward in a centrally condensed body).
+    const double f_core = 1 - sp.layer_polar_radii[0] / sp.layer_equatorial_radii[0];
+    EXPECT_GT(f_core, 0.0);
+    EXPECT_GT(sp.flattening, f_core);
+    EXPECT_LT(sp.potential_mismatch, 1e-10);
+    // Spin lowers the central pressure (centrifugal support).
+    EXPECT_LT(sp.equivalent.P_center, sphere.P_center);
+    EXPECT_NEAR(sp.angular_momentum, sp.polar_moment_of_inertia * Omega,
+                1e-12 * sp.angular_momentum);
+  }
+}
+
+TEST(SpinProfile, SpinFasterThanTheBodyCanHoldIsRefused) {
+  const ProfileSpec spec = earth_iron_granite();
+  const Profile sphere = solve_profile(spec);
+  SpinOptions o;
+  o.period = 1.0 * 3600;  // 1 h: the equator of an Earth-mass body would orbit at ~1.4 h
+  try {
+    (void)solve_spin_profile(spec, sphere, o);
+    FAIL() << "a 1 h Earth was accepted";
+  } catch (const sph::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--spin-period"), std::string::npos) << e.what();
+  } catch (const sph::NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("can hold"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SpinProfile, SpheroidPotentialAgainstThePointMassAndTheSphere) {
+  // Outside a spheroid far away: -M/r (G = rho = 1, M = 4 pi a^2 c / 3) to O((a/r)^2 e^2).
+  const double a = 2, c = 1.2, M = 4 * constants::pi / 3 * a * a * c;
+  EXPECT_NEAR(spheroid_potential(a, c, 1e4, 0) / (-M / 1e4), 1.0, 1e-7);
+  EXPECT_NEAR(spheroid_potential(a, c, 0, 1e4) / (-M / 1e4), 1.0, 1e-7);
+  // A sphere (a = c) inside and outside, through the series branch.
+  const double R = 1.5, Ms = 4 * constants::pi / 3 * R * R * R;
+  EXPECT_NEAR(spheroid_potential(R, R, 0.5, 0.3), -2 * constants::pi * (R * R - (0.25 + 0.09) / 3),
+              1e-12);
+  EXPECT_NEAR(spheroid_potential(R, R, 2.0, 1.0), -Ms / std::sqrt(5.0), 1e-12);
+  // Continuity across the surface and between the series and closed forms (x = 0.1).
+  const double c2 = a / std::sqrt(1.01);  // k / c = 0.1 exactly at the surface
+  const double in = spheroid_potential(a, c2 * (1 + 1e-9), a, 0);
+  const double out = spheroid_potential(a, c2 * (1 - 1e-9), a, 0);
+  EXPECT_NEAR(in, out, 1e-7 * std::abs(in));
+}
+
+}  // namespace
