@@ -15,6 +15,8 @@
 #include "sph/icgen/profile_check.hpp"
 #include "sph/icgen/profile_options.hpp"
 #include "sph/icgen/relax.hpp"
+#include "sph/icgen/spin_body.hpp"
+#include "sph/icgen/spin_profile.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/kernels/kernel_type.hpp"
 
@@ -67,9 +69,17 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
     const auto kernel = sph::kernels::parse_kernel_type(a->kernel);
     const auto t0 = std::chrono::steady_clock::now();
     const sph::icgen::ProfileSpec spec = a->profile.spec();
-    const sph::icgen::Profile p = sph::icgen::solve_profile(spec);
+    const sph::icgen::Profile spherical = sph::icgen::solve_profile(spec);
     // The profile's warnings (e.g. a layer on its vapour branch) as `icgen profile` gives them.
-    for (const auto& w : sph::icgen::profile_warnings(p, spec)) sph::app::warn("icgen", w);
+    for (const auto& w : sph::icgen::profile_warnings(spherical, spec)) sph::app::warn("icgen", w);
+    // A spinning body is placed by its spherical equivalent, then stretched (spin_body.hpp).
+    std::optional<sph::icgen::SpinProfile> spin;
+    if (const auto period = a->profile.spin_period()) {
+      sph::icgen::SpinOptions so;
+      so.period = *period;
+      spin = sph::icgen::solve_spin_profile(spec, spherical, so);
+    }
+    const sph::icgen::Profile& p = spin ? spin->equivalent : spherical;
     const auto t1 = std::chrono::steady_clock::now();
     sph::icgen::BodyOptions o;
     o.particles = a->particles;
@@ -78,6 +88,7 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
     const sph::icgen::BodyLayout layout = sph::icgen::plan_body_shells(p, a->particles);
     sph::io::Snapshot snap;
     snap.particles = sph::icgen::place_body(p, layout, o);
+    if (spin) sph::icgen::spin_up_body(snap.particles, *spin);
     std::optional<sph::icgen::RelaxReport> relaxed;
     if (a->relax) {
       if (kernel != sph::kernels::KernelType::wendland_c2)
@@ -85,10 +96,11 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
                               "--relax settles with wendland_c2 (got " + a->kernel + ")");
       a->relax_options.eta = a->eta;
       a->relax_options.progress = !a->quiet;
+      a->relax_options.spin = spin ? &*spin : nullptr;
       relaxed = sph::icgen::relax_body(snap.particles, p, layout, a->relax_options);
     }
     const auto t2 = std::chrono::steady_clock::now();
-    const double box = 4.0 * p.radius;
+    const double box = 4.0 * (spin ? spin->equatorial_radius : p.radius);
     snap.header.box_size = {box, box, box};
     snap.header.periodic = false;
     snap.header.dimension = 3;
@@ -119,6 +131,23 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
         {"body:seed", std::to_string(a->seed)},
         {"body:relaxed", relaxed ? "true" : "false"},
     };
+    if (spin) {
+      std::string eq, po;
+      for (std::size_t i = 0; i < spin->layer_equatorial_radii.size(); ++i) {
+        eq += (i ? " " : "") + g(spin->layer_equatorial_radii[i]);
+        po += (i ? " " : "") + g(spin->layer_polar_radii[i]);
+      }
+      snap.parameters.insert(snap.parameters.end(),
+                             {{sph::icgen::body_spin_period_key, g(spin->period)},
+                              {sph::icgen::body_spin_axis_key, "0 0 1"},
+                              {"body:equatorial_radius", g(spin->equatorial_radius)},
+                              {"body:polar_radius", g(spin->polar_radius)},
+                              {"body:flattening", g(spin->flattening)},
+                              {"body:J2", g(spin->J2)},
+                              {"body:angular_momentum", g(spin->angular_momentum)},
+                              {"body:layer_equatorial_radii", eq},
+                              {"body:layer_polar_radii", po}});
+    }
     if (relaxed) {
       const sph::icgen::RelaxReport& r = *relaxed;
       snap.parameters.insert(
@@ -145,6 +174,14 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
                   layout.particles, a->particles, layout.shells.size(), p.mass, p.radius / 1e3,
                   sec(t1 - t0), relaxed ? " and relaxation" : "", sec(t2 - t1), sec(t3 - t2));
     std::cerr << line;
+    if (spin) {
+      std::snprintf(line, sizeof line,
+                    "icgen: body: spinning about z with period %.6g h: equatorial radius %.6g km, "
+                    "polar %.6g km, flattening %.4g, J2 %.4g, L = %.4g kg m^2/s (profile)\n",
+                    spin->period / 3600, spin->equatorial_radius / 1e3, spin->polar_radius / 1e3,
+                    spin->flattening, spin->J2, spin->angular_momentum);
+      std::cerr << line;
+    }
   });
 });
 

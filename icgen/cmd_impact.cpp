@@ -1,10 +1,12 @@
 // icgen impact: two bodies on the two-body Keplerian orbit traced back from contact, in the
 // centre-of-mass frame (sph/icgen/impact.hpp for the method, PRODUCT.md for the contract).
+#include <array>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sph/app/subcommands.hpp"
 #include "sph/core/error.hpp"
@@ -20,6 +22,7 @@ struct ImpactArgs {
   std::string speed_unit = "vesc";
   std::optional<double> angle, impact_parameter;
   double separation = 3.0;
+  std::optional<std::vector<double>> target_spin_axis, impactor_spin_axis;
 };
 
 sph::app::Subcommand impact_command("icgen", [](CLI::App& parent) {
@@ -43,6 +46,16 @@ sph::app::Subcommand impact_command("icgen", [](CLI::App& parent) {
   cmd->add_option("--separation", a->separation,
                   "initial distance of the centres in units of R_t + R_i (default 3: tides "
                   "before contact below ~1% of self-gravity, short approach)");
+  cmd->add_option("--target-spin-axis", a->target_spin_axis,
+                  "X,Y,Z: where a spinning target's spin axis points in the impact frame (x: "
+                  "initial relative velocity, z: orbit normal); the body is turned about its "
+                  "centre of mass")
+      ->delimiter(',')
+      ->expected(3);
+  cmd->add_option("--impactor-spin-axis", a->impactor_spin_axis,
+                  "X,Y,Z: the same for a spinning impactor")
+      ->delimiter(',')
+      ->expected(3);
   cmd->add_option("-o,--output", a->output, "snapshot file, '-' = standard output")->required();
   cmd->callback([a] {
     if (a->target == "-" && a->impactor == "-")
@@ -62,6 +75,11 @@ sph::app::Subcommand impact_command("icgen", [](CLI::App& parent) {
     setup.angle_deg = a->angle;
     setup.impact_parameter = a->impact_parameter;
     setup.separation = a->separation;
+    auto axis = [](const std::optional<std::vector<double>>& v) {
+      return v ? std::optional<std::array<double, 3>>({(*v)[0], (*v)[1], (*v)[2]}) : std::nullopt;
+    };
+    setup.target_spin_axis = axis(a->target_spin_axis);
+    setup.impactor_spin_axis = axis(a->impactor_spin_axis);
     const sph::icgen::ImpactResult r = sph::icgen::assemble_impact(target, impactor, setup);
     sph::io::write_snapshot(a->output, r.snapshot);
     const auto& o = r.orbit;

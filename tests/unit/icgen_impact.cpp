@@ -3,9 +3,9 @@
 // predicted contact time: the centres are then R_t + R_i apart, with the requested speed and
 // angle, each to 1e-6 relative (b to 1e-6 absolute), for hyperbolic, parabolic and elliptic
 // orbits (v_c above, at and below v_esc), head-on to grazing. G = 1 units.
-#include <gtest/gtest.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
@@ -50,11 +50,10 @@ struct Case {
 TEST(IcgenImpact, KeplerContact) {
   const double mt = 0.7, mi = 0.3, rc = 1.0, mu = mt + mi;
   const double v_esc = std::sqrt(2 * mu / rc);
-  const Case cases[] = {
-      {1.5, 0, 3}, {1.5, 30, 3}, {1.5, 60, 5}, {1.5, 90, 3},    // hyperbolic
-      {1.0, 0, 3}, {1.0, 45, 3}, {1.0, 80, 5},                  // parabolic
-      {0.9, 0, 3}, {0.9, 30, 3}, {0.9, 45, 2}, {0.95, 89, 2},   // elliptic
-      {3.0, 45, 1}};                                            // start at contact
+  const Case cases[] = {{1.5, 0, 3}, {1.5, 30, 3}, {1.5, 60, 5}, {1.5, 90, 3},   // hyperbolic
+                        {1.0, 0, 3}, {1.0, 45, 3}, {1.0, 80, 5},                 // parabolic
+                        {0.9, 0, 3}, {0.9, 30, 3}, {0.9, 45, 2}, {0.95, 89, 2},  // elliptic
+                        {3.0, 45, 1}};                                           // start at contact
   for (const Case& c : cases) {
     ImpactOrbitSpec sp;
     sp.mass_target = mt;
@@ -75,11 +74,12 @@ TEST(IcgenImpact, KeplerContact) {
     const double r = std::hypot(y[0], y[1], y[2]), v = std::hypot(y[3], y[4], y[5]);
     const double cross = std::abs(y[0] * y[4] - y[1] * y[3]);
     const double b = cross / (r * v), vr = (y[0] * y[3] + y[1] * y[4]) / r;
-    std::printf("v_c %.2f v_esc, angle %4.1f, S %.0f: t_c %.6f, e %.4f, |r/r_c-1| %.1e, "
-                "|v/v_c-1| %.1e, |b-b_req| %.1e\n",
-                c.vc_over_vesc, c.angle_deg, c.separation, o.contact_time, o.eccentricity,
-                std::abs(r / rc - 1), std::abs(v / sp.contact_speed - 1),
-                std::abs(b - sp.impact_parameter));
+    std::printf(
+        "v_c %.2f v_esc, angle %4.1f, S %.0f: t_c %.6f, e %.4f, |r/r_c-1| %.1e, "
+        "|v/v_c-1| %.1e, |b-b_req| %.1e\n",
+        c.vc_over_vesc, c.angle_deg, c.separation, o.contact_time, o.eccentricity,
+        std::abs(r / rc - 1), std::abs(v / sp.contact_speed - 1),
+        std::abs(b - sp.impact_parameter));
     EXPECT_NEAR(r / rc, 1.0, 1e-6);
     EXPECT_NEAR(v / sp.contact_speed, 1.0, 1e-6);
     EXPECT_NEAR(b, sp.impact_parameter, 1e-6);
@@ -118,13 +118,19 @@ TEST(IcgenImpact, BadInput) {
   EXPECT_THROW(solve_impact_orbit(sp), InputError);
 }
 
-io::Snapshot point_body(double m, double radius, std::array<double, 3> x,
-                        std::array<double, 3> v, std::int64_t id, std::int64_t mat) {
-  io::Snapshot s;
-  s.particles = Particles(1);
+/// n particles with the fields a body file carries.
+Particles body_particles(std::size_t n) {
+  Particles p(n);
   for (Field f : {Field::position, Field::velocity, Field::mass, Field::smoothing_length,
                   Field::internal_energy, Field::particle_id, Field::material_id})
-    s.particles.require(f);
+    p.require(f);
+  return p;
+}
+
+io::Snapshot point_body(double m, double radius, std::array<double, 3> x, std::array<double, 3> v,
+                        std::int64_t id, std::int64_t mat) {
+  io::Snapshot s;
+  s.particles = body_particles(1);
   auto px = s.particles.vec(Field::position), pv = s.particles.vec(Field::velocity);
   for (int c = 0; c < 3; ++c) {
     px[c][0] = x[static_cast<std::size_t>(c)];
@@ -173,6 +179,78 @@ TEST(IcgenImpact, AssemblePointMasses) {
   EXPECT_TRUE(found);
   setup.angle_deg.reset();
   EXPECT_THROW(assemble_impact(t, i, setup), InputError);
+}
+
+/// A ring of four particles spinning about z at omega, centred at c, flagged as spinning.
+io::Snapshot spinning_ring(std::array<double, 3> c, double omega) {
+  io::Snapshot s;
+  s.particles = body_particles(4);
+  auto x = s.particles.vec(Field::position), v = s.particles.vec(Field::velocity);
+  const double px[4] = {1, 0, -1, 0}, py[4] = {0, 1, 0, -1};
+  for (std::size_t i = 0; i < 4; ++i) {
+    x.x[i] = c[0] + px[i];
+    x.y[i] = c[1] + py[i];
+    x.z[i] = c[2];
+    v.x[i] = -omega * py[i];
+    v.y[i] = omega * px[i];
+    s.particles.real(Field::mass)[i] = 0.25;
+    s.particles.real(Field::smoothing_length)[i] = 0.1;
+    s.particles.real(Field::internal_energy)[i] = 1;
+    s.particles.integer(Field::particle_id)[i] = static_cast<std::int64_t>(i) + 1;
+    s.particles.integer(Field::material_id)[i] = 101;
+  }
+  s.parameters = {
+      {body_radius_key, "1.5"}, {body_spin_period_key, "10"}, {body_spin_axis_key, "0 0 1"}};
+  return s;
+}
+
+// The spin survives the set-up and its axis is turned where it was asked: the body's angular
+// momentum about its centre of mass keeps its size (to rounding) and points along the given
+// axis, for a general axis and for the reversed one (the half-turn branch).
+TEST(IcgenImpact, SpinAxisTurnedWithTheBody) {
+  const io::Snapshot t = spinning_ring({3, -2, 1}, 0.5);
+  const io::Snapshot i = point_body(0.3, 0.4, {-1, 0, 2}, {0, 0, 0}, 1, 101);
+  for (const std::array<double, 3> axis :
+       {std::array<double, 3>{1, 2, 2}, std::array<double, 3>{0, 0, -1},
+        std::array<double, 3>{0, 0, 1}}) {
+    ImpactSetup setup;
+    setup.speed = 1.2;
+    setup.angle_deg = 30;
+    setup.gravitational_constant = 1;
+    setup.target_spin_axis = axis;
+    const ImpactResult r = assemble_impact(t, i, setup);
+    const Particles& p = r.snapshot.particles;
+    const auto x = p.vec(Field::position), v = p.vec(Field::velocity);
+    double c[3] = {0, 0, 0}, V[3] = {0, 0, 0}, L[3] = {0, 0, 0};
+    for (std::size_t k = 0; k < 4; ++k)
+      for (int d = 0; d < 3; ++d) {
+        c[d] += x[d][k] / 4;
+        V[d] += v[d][k] / 4;
+      }
+    for (std::size_t k = 0; k < 4; ++k) {
+      const double dx[3] = {x.x[k] - c[0], x.y[k] - c[1], x.z[k] - c[2]};
+      const double dv[3] = {v.x[k] - V[0], v.y[k] - V[1], v.z[k] - V[2]};
+      L[0] += 0.25 * (dx[1] * dv[2] - dx[2] * dv[1]);
+      L[1] += 0.25 * (dx[2] * dv[0] - dx[0] * dv[2]);
+      L[2] += 0.25 * (dx[0] * dv[1] - dx[1] * dv[0]);
+    }
+    const double n = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+    const double L0 = 0.5;  // I omega = 4 * 0.25 * 1^2 * 0.5
+    for (int d = 0; d < 3; ++d)
+      EXPECT_NEAR(L[d], L0 * axis[static_cast<std::size_t>(d)] / n, 1e-14) << d;
+  }
+  // Asking to turn a body that does not spin is an error naming the option.
+  ImpactSetup bad;
+  bad.speed = 1.2;
+  bad.angle_deg = 30;
+  bad.gravitational_constant = 1;
+  bad.impactor_spin_axis = std::array<double, 3>{1, 0, 0};
+  try {
+    (void)assemble_impact(t, i, bad);
+    FAIL() << "a non-spinning impactor was turned";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--impactor-spin-axis"), std::string::npos);
+  }
 }
 
 }  // namespace

@@ -13,6 +13,8 @@
 // these estimates (2.5e-4 for v, 4.7e-4 for the path, 5.0e-4 for E_kin, which doubles the
 // velocity's relative error). A damping rate wrong by 1% changes v(3 tau) by 3%; a wrong sign
 // makes v grow 400-fold.
+#include "sph/physics/damping/damping.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -84,6 +86,62 @@ TEST(Damping, UniformMotionDecaysExponentially) {
   EXPECT_LT(worst_v, v_tol);
   EXPECT_LT(worst_x, path_tol);
   EXPECT_LT(worst_e, 2 * v_tol);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Damping, RotatingTargetMovesWithTheCentreOfMass) {
+  // [damping] angular_velocity: the drag acts on the velocity relative to the solid-body
+  // rotation about the centre of mass, carried with it. A body displaced from the origin and
+  // drifting, in exactly that motion, feels no drag; one rotating about the origin instead
+  // (v = Omega z x r) feels the drag of its centre of mass's missing motion, and the drag sums
+  // to -M (V - V_target) = 0 on the body: linear momentum is kept.
+  const double omega = 0.3, tau = 2.0;
+  const double c[3] = {5.0, -2.0, 1.0}, V[3] = {0.4, 0.1, -0.2};
+  sph::Particles p(27);
+  for (sph::Field f :
+       {sph::Field::position, sph::Field::velocity, sph::Field::acceleration, sph::Field::mass})
+    p.require(f);
+  auto x = p.vec(sph::Field::position), v = p.vec(sph::Field::velocity);
+  auto m = p.real(sph::Field::mass);
+  std::size_t i = 0;
+  for (int a = -1; a <= 1; ++a)
+    for (int b = -1; b <= 1; ++b)
+      for (int d = -1; d <= 1; ++d, ++i) {
+        x.x[i] = c[0] + a;
+        x.y[i] = c[1] + b;
+        x.z[i] = c[2] + d;
+        v.x[i] = V[0] - omega * b;
+        v.y[i] = V[1] + omega * a;
+        v.z[i] = V[2];
+        m[i] = 1.0;
+      }
+  sph::scene::DampingConfig cfg;
+  cfg.timescale = tau;
+  cfg.angular_velocity = omega;
+  sph::physics::apply_damping(p, cfg);
+  const auto acc = std::as_const(p).vec(sph::Field::acceleration);
+  for (std::size_t j = 0; j < p.size(); ++j)
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(acc[k][j], 0.0, 1e-15) << j;
+  // With deviations w_i of zero mean on top, the drag is exactly -w_i / tau, and it sums to
+  // zero (momentum kept).
+  auto acc_w = p.vec(sph::Field::acceleration);
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    const double w = (j % 2 ? 1.0 : -1.0) * (j == 26 ? 0.0 : 0.05);  // 13 up, 13 down, 1 none
+    v.z[j] += w;
+    for (int k = 0; k < 3; ++k) acc_w[k][j] = 0.0;
+  }
+  sph::physics::apply_damping(p, cfg);
+  double sum = 0;
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    const double w = (j % 2 ? 1.0 : -1.0) * (j == 26 ? 0.0 : 0.05);
+    EXPECT_NEAR(acc_w.z[j], -w / tau, 1e-15) << j;
+    EXPECT_NEAR(acc_w.x[j], 0.0, 1e-15) << j;
+    sum += acc_w.z[j];
+  }
+  EXPECT_NEAR(sum, 0.0, 1e-14);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Spinning bodies (spin_profile.hpp) against truth: the Maclaurin spheroid for a uniform body
-// (exact for the method, see spin_profile.cpp), the spherical profile at vanishing spin, and
-// Clairaut's first-order relation between J2, flattening and spin for a layered body.
+// (exact for the method, see spin_profile.cpp), the n = 1 polytrope's Love number, the
+// spherical profile at vanishing spin, and Clairaut's first-order relation between J2,
+// flattening and spin for a layered body.
 #include "sph/icgen/spin_profile.hpp"
 
 #include <gtest/gtest.h>
@@ -79,6 +80,28 @@ TEST(SpinProfile, VanishingSpinGivesTheSphericalProfile) {
   EXPECT_NEAR(sp.equivalent.rho_center / sphere.rho_center, 1.0, 3e-6);
   EXPECT_NEAR(sp.equivalent.moment_of_inertia_factor / sphere.moment_of_inertia_factor, 1.0, 3e-6);
   EXPECT_LT(sp.flattening, 1e-9);
+}
+
+TEST(SpinProfile, SlowlyRotatingPolytropeHasItsLoveNumber) {
+  // A centrally condensed body with a known answer: the n = 1 polytrope, whose fluid Love number
+  // is k2 = 15 / pi^2 - 1 = 0.51982 (Chandrasekhar 1933; the n = 1 Lane-Emden solution is
+  // sin(x)/x). To first order in m = Omega^2 a^3 / (G M): J2 = k2 m / 3 and f = (1 + k2) m / 2
+  // (Murray & Dermott 1999, sec. 4.5). At m = 2e-4 the second-order terms are ~m: bound 2e-3
+  // (measured 2.5e-4 in f / m, 9e-4 in J2 / m, from the spheroid shells and 1600 rows).
+  ProfileSpec spec;
+  spec.layers = {ProfileLayer{polytrope_eos(1e5, 1.0), 1.0, Thermal{}}};
+  spec.mass = 1e24;
+  spec.surface_pressure = 1e-2;
+  spec.rows = 1600;
+  const Profile sphere = solve_profile(spec);
+  SpinOptions o;
+  o.period = 5000 * 3600.0;
+  const SpinProfile sp = solve_spin_profile(spec, sphere, o);
+  const double Omega = 2 * constants::pi / o.period, a = sp.equatorial_radius;
+  const double m = Omega * Omega * a * a * a / (spec.gravitational_constant * *spec.mass);
+  const double k2 = 15 / (constants::pi * constants::pi) - 1;
+  EXPECT_NEAR(sp.flattening / m, (1 + k2) / 2, 2e-3 * (1 + k2) / 2);
+  EXPECT_NEAR(sp.J2 / m, k2 / 3, 2e-3 * k2 / 3);
 }
 
 TEST(SpinProfile, LayeredEarthFollowsClairautAndKeepsItsMass) {

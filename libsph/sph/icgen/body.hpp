@@ -28,6 +28,10 @@ namespace sph::icgen {
 /// mass (SI), so that contact is at the bodies' surfaces, not at their outermost particles.
 inline constexpr const char* body_radius_key = "body:radius";
 inline constexpr const char* body_mass_key = "body:mass";
+/// A spinning body's period (s) about its spin axis (`body:spin_axis`, a unit vector "x y z";
+/// z as icgen body makes it): icgen impact turns the axis with the body.
+inline constexpr const char* body_spin_period_key = "body:spin_period";
+inline constexpr const char* body_spin_axis_key = "body:spin_axis";
 
 struct BodyOptions {
   std::size_t particles = 0;  ///< requested number (the result is within about L/2 of it)
@@ -40,14 +44,14 @@ struct BodyShell {
   double r_inner = 0, r_outer = 0;  ///< boundaries: each encloses a whole number of particles
   double r = 0;                     ///< the particles' radius (halves the shell's mass)
   std::size_t count = 0;
-  std::size_t first = 0;            ///< index of its first particle
+  std::size_t first = 0;  ///< index of its first particle
   double particle_mass = 0;
 };
 
 struct BodyLayout {
-  std::vector<BodyShell> shells;              ///< innermost first
-  std::vector<std::size_t> layer_particles;   ///< N_L
-  std::vector<double> layer_particle_mass;    ///< M_L / N_L
+  std::vector<BodyShell> shells;             ///< innermost first
+  std::vector<std::size_t> layer_particles;  ///< N_L
+  std::vector<double> layer_particle_mass;   ///< M_L / N_L
   std::size_t particles = 0;
 };
 

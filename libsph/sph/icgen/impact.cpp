@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <sstream>
 
 #include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
@@ -170,6 +171,75 @@ BodySummary summarise_body(const io::Snapshot& body, const std::string& where) {
   return s;
 }
 
+namespace {
+
+/// The spin axis a body's file gives (body:spin_axis), or nothing for a body without spin.
+std::optional<std::array<double, 3>> file_spin_axis(const io::Snapshot& body) {
+  bool spinning = false;
+  std::array<double, 3> axis{0, 0, 1};
+  for (const auto& [key, value] : body.parameters) {
+    if (key == body_spin_period_key) spinning = true;
+    if (key == body_spin_axis_key) {
+      std::istringstream in(value);
+      in >> axis[0] >> axis[1] >> axis[2];
+    }
+  }
+  if (!spinning) return std::nullopt;
+  return axis;
+}
+
+/// Turn `p` about `s.com` (velocities about s.com_velocity) by the smallest rotation taking the
+/// unit vector `from` to `to` (Rodrigues' formula; a half turn about x or y if they oppose).
+/// Returns the new axis as a "x y z" string.
+std::string turn_spin_axis(Particles& p, const BodySummary& s, std::array<double, 3> from,
+                           std::array<double, 3> to, const std::string& option) {
+  auto unit = [&](std::array<double, 3>& a, const char* what) {
+    const double n = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    if (!(n > 0) || !std::isfinite(n))
+      throw InputError(option, std::string(what) + " is not a direction");
+    for (double& x : a) x /= n;
+  };
+  unit(from, "the body's spin axis");
+  unit(to, "the axis");
+  const double k[3] = {from[1] * to[2] - from[2] * to[1], from[2] * to[0] - from[0] * to[2],
+                       from[0] * to[1] - from[1] * to[0]};
+  const double cos_t = from[0] * to[0] + from[1] * to[1] + from[2] * to[2];
+  double R[3][3];
+  if (cos_t < -1 + 1e-12) {  // opposite: a half turn about an axis normal to `from`
+    double n[3] = {0, 0, 0};
+    n[std::abs(from[0]) < 0.9 ? 0 : 1] = 1;
+    const double d = n[0] * from[0] + n[1] * from[1] + n[2] * from[2];
+    for (int i = 0; i < 3; ++i) n[i] -= d * from[i];
+    const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (double& x : n) x /= nn;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) R[i][j] = 2 * n[i] * n[j] - (i == j ? 1 : 0);
+  } else {
+    // R = I + [k]x + [k]x^2 / (1 + cos), k = from x to.
+    const double K[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        double k2 = 0;
+        for (int l = 0; l < 3; ++l) k2 += K[i][l] * K[l][j];
+        R[i][j] = (i == j ? 1 : 0) + K[i][j] + k2 / (1 + cos_t);
+      }
+  }
+  Vec3Span x = p.vec(Field::position), v = p.vec(Field::velocity);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dx[3] = {x.x[i] - s.com[0], x.y[i] - s.com[1], x.z[i] - s.com[2]};
+    const double dv[3] = {v.x[i] - s.com_velocity[0], v.y[i] - s.com_velocity[1],
+                          v.z[i] - s.com_velocity[2]};
+    for (int c = 0; c < 3; ++c) {
+      const auto cc = static_cast<std::size_t>(c);
+      x[c][i] = s.com[cc] + R[c][0] * dx[0] + R[c][1] * dx[1] + R[c][2] * dx[2];
+      v[c][i] = s.com_velocity[cc] + R[c][0] * dv[0] + R[c][1] * dv[1] + R[c][2] * dv[2];
+    }
+  }
+  return g17(to[0]) + " " + g17(to[1]) + " " + g17(to[2]);
+}
+
+}  // namespace
+
 ImpactResult assemble_impact(const io::Snapshot& target, const io::Snapshot& impactor,
                              const ImpactSetup& setup) {
   ImpactResult res;
@@ -216,6 +286,22 @@ ImpactResult assemble_impact(const io::Snapshot& target, const io::Snapshot& imp
   Particles im = impactor.particles;
   for (Field f : im.fields()) t.require(f);
   for (Field f : t.fields()) im.require(f);
+  std::string target_axis, impactor_axis;
+  auto orient = [](Particles& p, const io::Snapshot& body, const BodySummary& s,
+                   const std::optional<std::array<double, 3>>& to, const std::string& option,
+                   std::string& axis_out) {
+    const auto axis = file_spin_axis(body);
+    if (axis) axis_out = g17((*axis)[0]) + " " + g17((*axis)[1]) + " " + g17((*axis)[2]);
+    if (!to) return;
+    if (!axis)
+      throw InputError(option, "the body does not spin (its file has no /Parameters " +
+                                   std::string(body_spin_period_key) +
+                                   "): make it with icgen body --spin-period");
+    axis_out = turn_spin_axis(p, s, *axis, *to, option);
+  };
+  orient(t, target, res.target, setup.target_spin_axis, "--target-spin-axis", target_axis);
+  orient(im, impactor, res.impactor, setup.impactor_spin_axis, "--impactor-spin-axis",
+         impactor_axis);
   auto shift = [](Particles& p, const BodySummary& s, double sign, double frac,
                   const ImpactOrbit& orb) {
     Vec3Span x = p.vec(Field::position), v = p.vec(Field::velocity);
@@ -268,6 +354,9 @@ ImpactResult assemble_impact(const io::Snapshot& target, const io::Snapshot& imp
       {"impact:target_particles", std::to_string(target.particles.size())},
       {"impact:impactor_particles", std::to_string(impactor.particles.size())},
   };
+  if (!target_axis.empty()) out.parameters.emplace_back("impact:target_spin_axis", target_axis);
+  if (!impactor_axis.empty())
+    out.parameters.emplace_back("impact:impactor_spin_axis", impactor_axis);
   for (const auto& [k, v] : target.parameters) out.parameters.emplace_back("target_" + k, v);
   for (const auto& [k, v] : impactor.parameters) out.parameters.emplace_back("impactor_" + k, v);
   return res;

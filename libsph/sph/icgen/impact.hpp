@@ -34,8 +34,8 @@ struct ImpactOrbitSpec {
 struct ImpactOrbit {
   double v_esc = 0, v_inf = 0, v_c = 0, b = 0, angle_deg = 0;
   double specific_energy = 0, specific_angular_momentum = 0, eccentricity = 0;
-  double contact_time = 0;   ///< s from the initial state to contact
-  double initial_speed = 0;  ///< |v| at r_0
+  double contact_time = 0;           ///< s from the initial state to contact
+  double initial_speed = 0;          ///< |v| at r_0
   std::array<double, 3> r0{}, v0{};  ///< impactor minus target at the start
 };
 
@@ -49,7 +49,7 @@ enum class SpeedUnit { vesc, kms };
 struct ImpactSetup {
   double speed = 0;
   SpeedUnit speed_unit = SpeedUnit::vesc;
-  std::optional<double> angle_deg;         ///< exactly one of angle and impact parameter
+  std::optional<double> angle_deg;  ///< exactly one of angle and impact parameter
   std::optional<double> impact_parameter;
   /// Initial distance of the centres in units of R_t + R_i. 3: the tidal acceleration of
   /// one body across the other, ~ 2 (M_o / M_s) (R_s / d)^3 of its self-gravity, is then
@@ -57,6 +57,11 @@ struct ImpactSetup {
   /// times, so little run time is spent on the approach.
   double separation = 3.0;
   double gravitational_constant = constants::G;
+  /// Where each spinning body's spin axis (its /Parameters "body:spin_axis", z as icgen body
+  /// makes it) points in the impact frame (x: the initial relative velocity, z: the orbit's
+  /// normal): the body is turned about its centre of mass, positions and velocities, by the
+  /// smallest rotation that takes its axis there. Absent: as the file has it.
+  std::optional<std::array<double, 3>> target_spin_axis, impactor_spin_axis;
 };
 
 /// A body's mass, centre of mass, mean velocity and radius. The radius is the profile's

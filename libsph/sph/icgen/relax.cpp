@@ -15,6 +15,7 @@
 #include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
 #include "sph/core/sfc.hpp"
+#include "sph/icgen/spin_body.hpp"
 #include "sph/integrator/simulation.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/kernels/kernel_type.hpp"
@@ -44,18 +45,23 @@ std::array<double, 3> centre_of_mass(const Particles& p) {
   return {c[0] / mt, c[1] / mt, c[2] / mt};
 }
 
-double rms_speed(const Particles& p) {
+/// RMS speed about the centre-of-mass velocity (a drifting body is not an unsettled one) and,
+/// with omega != 0, in the frame rotating at omega about z through the centre of mass.
+double rms_speed(const Particles& p, double omega = 0) {
   const auto v = p.vec(Field::velocity);
   const auto m = p.real(Field::mass);
+  const auto c = centre_of_mass(p);
+  const auto x = p.vec(Field::position);
   double mv[3] = {0, 0, 0}, mt = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (int k = 0; k < 3; ++k) mv[k] += m[i] * v[k][i];
     mt += m[i];
   }
-  // About the centre-of-mass velocity: a drifting body is not an unsettled one.
   double s = 0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (int k = 0; k < 3; ++k) s += std::pow(v[k][i] - mv[k] / mt, 2);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double rot[3] = {-omega * (x.y[i] - c[1]), omega * (x.x[i] - c[0]), 0.0};
+    for (int k = 0; k < 3; ++k) s += std::pow(v[k][i] - mv[k] / mt - rot[k], 2);
+  }
   return std::sqrt(s / static_cast<double>(std::max<std::size_t>(p.size(), 1)));
 }
 
@@ -84,8 +90,8 @@ Particles with_sph_density(const Particles& body, double eta, scene::DensityEsti
 }
 
 ShellQuality shell_density_quality(const Particles& p, const Profile& profile,
-                                   const BodyLayout& layout, double criterion,
-                                   double kernel_gamma) {
+                                   const BodyLayout& layout, double criterion, double kernel_gamma,
+                                   const SpinProfile* spin) {
   ShellQuality q;
   const std::size_t ns = layout.shells.size();
   if (ns < 2 || p.empty()) return q;
@@ -99,8 +105,9 @@ ShellQuality shell_density_quality(const Particles& p, const Profile& profile,
   std::vector<double> sum_sph(ns, 0), sum_ref(ns, 0), sum_h(ns, 0), sum_r(ns, 0);
   std::vector<std::size_t> count(ns, 0);
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const double r = std::sqrt(std::pow(x.x[i] - c[0], 2) + std::pow(x.y[i] - c[1], 2) +
-                               std::pow(x.z[i] - c[2], 2));
+    const double r = spin ? equivalent_radius(*spin, x.x[i] - c[0], x.y[i] - c[1], x.z[i] - c[2])
+                          : std::sqrt(std::pow(x.x[i] - c[0], 2) + std::pow(x.y[i] - c[1], 2) +
+                                      std::pow(x.z[i] - c[2], 2));
     std::size_t s =
         static_cast<std::size_t>(std::upper_bound(outer.begin(), outer.end(), r) - outer.begin());
     s = std::min(s, ns - 1);
@@ -188,6 +195,7 @@ scene::Scene body_scene(const BodySceneSpec& spec) {
     scene::DampingConfig d;
     d.timescale = spec.damping_timescale;
     d.hold_internal_energy = true;
+    d.angular_velocity = spec.angular_velocity;
     sc.damping = d;
   }
   return sc;
@@ -228,34 +236,39 @@ RelaxReport relax_body(Particles& body, const Profile& profile, const BodyLayout
   rep.relax_time = o.relax_time * rep.t_dyn;
   rep.damping_timescale = o.damping_timescale * rep.t_dyn;
   const double gamma = kernels::kernel_gamma(kernels::KernelType::wendland_c2, 3);
+  const double omega = o.spin ? o.spin->angular_velocity : 0.0;
   rep.before = shell_density_quality(with_sph_density(body, o.eta, o.density_estimate), profile,
-                                     layout, o.density_criterion, gamma);
+                                     layout, o.density_criterion, gamma, o.spin);
 
   BodySceneSpec spec =
       body_scene_spec(o, "icgen body --relax (built-in scene)", rep.relax_time, rep.t_dyn);
   spec.damping_timescale = rep.damping_timescale;
+  spec.angular_velocity = omega;
   // The RMS speed after each t_dyn (the snapshots after the initial one), and the last state.
   io::Snapshot last;
   long outputs = 0;
-  rep.steps = run_body_scene(body_scene(spec), body, profile, o.progress, "icgen relax", o.work_dir,
-                             [&](const io::Snapshot& s) {
-                               if (outputs++ > 0)
-                                 rep.rms_history.push_back(rms_speed(s.particles) / rep.v_esc);
-                               last = s;
-                             });
+  rep.steps =
+      run_body_scene(body_scene(spec), body, profile, o.progress, "icgen relax", o.work_dir,
+                     [&](const io::Snapshot& s) {
+                       if (outputs++ > 0)
+                         rep.rms_history.push_back(rms_speed(s.particles, omega) / rep.v_esc);
+                       last = s;
+                     });
   rep.particle_steps = static_cast<double>(rep.steps) * static_cast<double>(body.size());
   if (outputs == 0) throw NumericalError("icgen body --relax: the settling run gave no snapshot");
-  rep.rms_speed = rms_speed(last.particles);
+  rep.rms_speed = rms_speed(last.particles, omega);
   rep.sound_speed = mean_sound_speed(last.particles);
-  rep.after = shell_density_quality(last.particles, profile, layout, o.density_criterion, gamma);
+  rep.after =
+      shell_density_quality(last.particles, profile, layout, o.density_criterion, gamma, o.spin);
   rep.after_standard_sum =
       o.density_estimate == scene::DensityEstimate::standard
           ? rep.after
           : shell_density_quality(
                 with_sph_density(last.particles, o.eta, scene::DensityEstimate::standard), profile,
-                layout, o.density_criterion, gamma);
+                layout, o.density_criterion, gamma, o.spin);
 
-  // Still, centred: velocities to zero, centre of mass at the origin.
+  // Still (or in solid-body rotation about z), centred: velocities to zero, centre of mass at the
+  // origin.
   body = std::move(last.particles);
   const auto c = centre_of_mass(body);
   auto x = body.vec(Field::position);
@@ -263,6 +276,10 @@ RelaxReport relax_body(Particles& body, const Profile& profile, const BodyLayout
   for (int k = 0; k < 3; ++k) {
     for (auto& xi : x[k]) xi -= c[static_cast<std::size_t>(k)];
     std::fill(v[k].begin(), v[k].end(), 0.0);
+  }
+  for (std::size_t i = 0; omega != 0 && i < body.size(); ++i) {
+    v.x[i] = -omega * x.y[i];
+    v.y[i] = omega * x.x[i];
   }
   rep.rms_met = rep.rms_speed < o.rms_criterion * rep.rms_scale();
   rep.density_met = rep.after.interior_met();

@@ -54,6 +54,7 @@
 #include "sph/core/particles.hpp"
 #include "sph/icgen/body.hpp"
 #include "sph/icgen/profile.hpp"
+#include "sph/icgen/spin_profile.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/physics/hydro/density.hpp"
 #include "sph/scene/scene.hpp"
@@ -73,6 +74,10 @@ struct RelaxOptions {
   scene::DensityEstimate density_estimate = scene::DensityEstimate::interface;
   bool progress = true;  ///< sphrun-style progress lines on standard error
   std::string work_dir;  ///< empty: a fresh folder under the system's temp path
+  /// A spinning body (spin_body.hpp): settled with damping towards its solid-body rotation,
+  /// judged by its speed in the rotating frame and by shells of equal volume-equivalent radius
+  /// on its level spheroids, and left rotating. Null: a body at rest.
+  const SpinProfile* spin = nullptr;
 };
 
 /// Where a shell sits for the relax criterion: more than H from the surface and every layer
@@ -114,7 +119,8 @@ struct RelaxReport {
   double t_dyn = 0, v_esc = 0;   ///< s, m/s
   double relax_time = 0;         ///< simulated, s
   double damping_timescale = 0;  ///< s
-  double rms_speed = 0;          ///< m/s, at the end of settling (before zeroing)
+  double rms_speed = 0;          ///< m/s, at the end of settling (before zeroing; a spinning
+                                 ///< body's in its rotating frame)
   double sound_speed = 0;        ///< m/s, mass-weighted mean at the end of settling (0: not known)
   std::vector<double> rms_history;  ///< RMS speed / v_esc after each t_dyn of settling
   ShellQuality before, after;       ///< placed and relaxed, with the settling run's estimate
@@ -142,8 +148,10 @@ Particles with_sph_density(const Particles& body, double eta, scene::DensityEsti
 
 /// Mean SPH density per shell of `layout` against the profile. `p` must hold positions,
 /// densities (SPH ones) and material IDs; radii are taken about the centre of mass.
+/// With `spin`, a particle's radius is the volume-equivalent radius of its level spheroid.
 ShellQuality shell_density_quality(const Particles& p, const Profile& profile,
-                                   const BodyLayout& layout, double criterion, double kernel_gamma);
+                                   const BodyLayout& layout, double criterion, double kernel_gamma,
+                                   const SpinProfile* spin = nullptr);
 
 /// Settle `body` (as place_body made it) in place. Throws what run_scene throws (after removing
 /// the temporary folder).
@@ -163,6 +171,7 @@ struct BodySceneSpec {
   double eta = 1.487, cfl = 0.2, av_alpha = 1.0, av_beta = 2.0, opening_angle = 0.5;
   scene::DensityEstimate density_estimate = scene::DensityEstimate::interface;
   double damping_timescale = 0;  ///< s; 0: no [damping]
+  double angular_velocity = 0;   ///< rad/s: [damping] towards this solid-body rotation
 };
 scene::Scene body_scene(const BodySceneSpec& spec);
 

@@ -9,8 +9,10 @@
 
 namespace sph::physics {
 
-/// Adds -v/timescale to acceleration; with hold_internal_energy sets internal_energy_rate to 0
-/// (when the particles carry it). `active` (empty: all): only these particles.
+/// Adds -(v - V - Omega z x (r - c))/timescale to acceleration (c, V: the centre of mass and
+/// its velocity; Omega = config.angular_velocity; with Omega = 0, -v/timescale: towards rest); with
+/// hold_internal_energy sets internal_energy_rate to 0 (when the particles carry it). `active`
+/// (empty: all): only these particles.
 void apply_damping(Particles& p, const scene::DampingConfig& config,
                    std::span<const std::uint8_t> active = {});
 
