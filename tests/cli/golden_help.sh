@@ -39,6 +39,14 @@ done
 "$ICGEN" profile --mass 0.01 --mass-unit earth --layer granite -o "$work/p.csv" 2>/dev/null
 head -1 "$work/p.csv" > "$work/p_head"
 check profile_header cat "$work/p_head"
+# A spinning body's table adds r_equatorial,r_polar at the end; its summary adds the figure.
+"$ICGEN" profile --mass 0.01 --mass-unit earth --layer granite --spin-period 12 -o "$work/ps.csv" \
+  --summary "$work/ps.json" 2>/dev/null
+head -1 "$work/ps.csv" > "$work/ps_head"
+check profile_spin_header cat "$work/ps_head"
+"${PYTHON:-python3}" -c "import json,sys; print(' '.join(json.load(open(sys.argv[1])).keys()))" \
+  "$work/ps.json" > "$work/ps_keys"
+check profile_spin_summary_keys cat "$work/ps_keys"
 "$ICGEN" sod --dimension 1 --particles 100 -o "$work/s.h5" 2>/dev/null
 "$ANALYZE" clumps "$work/s.h5" > "$work/c.tsv" 2>/dev/null
 head -1 "$work/c.tsv" > "$work/c_head"
