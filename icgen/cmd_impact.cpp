@@ -46,10 +46,11 @@ sph::app::Subcommand impact_command("icgen", [](CLI::App& parent) {
   cmd->add_option("--separation", a->separation,
                   "initial distance of the centres in units of R_t + R_i (default 3: tides "
                   "before contact below ~1% of self-gravity, short approach)");
-  cmd->add_option("--target-spin-axis", a->target_spin_axis,
-                  "X,Y,Z: where a spinning target's spin axis points in the impact frame (x: "
-                  "initial relative velocity, z: orbit normal); the body is turned about its "
-                  "centre of mass")
+  cmd->add_option(
+         "--target-spin-axis", a->target_spin_axis,
+         "X,Y,Z: where a spinning target's spin axis points in the impact frame (x: "
+         "initial relative velocity; the orbit's angular momentum along -z, so 0,0,-1 spins "
+         "with the orbit); the body is turned about its centre of mass")
       ->delimiter(',')
       ->expected(3);
   cmd->add_option("--impactor-spin-axis", a->impactor_spin_axis,

@@ -58,8 +58,9 @@ struct ImpactSetup {
   double separation = 3.0;
   double gravitational_constant = constants::G;
   /// Where each spinning body's spin axis (its /Parameters "body:spin_axis", z as icgen body
-  /// makes it) points in the impact frame (x: the initial relative velocity, z: the orbit's
-  /// normal): the body is turned about its centre of mass, positions and velocities, by the
+  /// makes it) points in the impact frame (x: the initial relative velocity; the orbit lies
+  /// in the x-y plane with its angular momentum along -z, so (0, 0, -1) spins with the orbit):
+  /// the body is turned about its centre of mass, positions and velocities, by the
   /// smallest rotation that takes its axis there. Absent: as the file has it.
   std::optional<std::array<double, 3>> target_spin_axis, impactor_spin_axis;
 };
