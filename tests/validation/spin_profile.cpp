@@ -12,8 +12,10 @@
 #include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
 #include "sph/core/root.hpp"
+#include "sph/icgen/body.hpp"
 #include "sph/icgen/profile.hpp"
 #include "sph/icgen/profile_materials.hpp"
+#include "sph/icgen/spin_body.hpp"
 
 namespace {
 
@@ -167,6 +169,48 @@ TEST(SpinProfile, SpheroidPotentialAgainstThePointMassAndTheSphere) {
   const double in = spheroid_potential(a, c2 * (1 + 1e-9), a, 0);
   const double out = spheroid_potential(a, c2 * (1 - 1e-9), a, 0);
   EXPECT_NEAR(in, out, 1e-7 * std::abs(in));
+}
+
+TEST(SpinProfile, PlacedParticlesCarryTheProfilesFigure) {
+  // icgen body's placement (spin_body.hpp) against the profile's figure, computed here from
+  // its rows: the moment flattening 1 - sqrt(int z^2 dm / (int R^2 dm / 2)) of nested
+  // homogeneous shells between consecutive level spheroids (int z^2 dV = 4 pi a^2 c^3 / 15,
+  // int R^2 dV = 8 pi a^4 c / 15 per spheroid). Bound 1% (measured 0.3% at 5000 particles:
+  // SEA's shells are one spacing thick); the plain stretch without the latitude redistribution
+  // gave 10% too little. And the angular momentum C Omega within 1% (measured 0.1%).
+  const ProfileSpec spec = earth_iron_granite();
+  const Profile sphere = solve_profile(spec);
+  SpinOptions o;
+  o.period = 5 * 3600.0;
+  const SpinProfile sp = solve_spin_profile(spec, sphere, o);
+  const auto& pts = sp.equivalent.points;
+  double Iz = 0, IR = 0;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    if (!(pts[i].r > pts[i - 1].r)) continue;
+    const double a1 = sp.equatorial[i], c1 = sp.polar[i];
+    const double a0 = sp.equatorial[i - 1], c0 = sp.polar[i - 1];
+    const double V1 = a1 * a1 * c1, V0 = a0 * a0 * c0;
+    const double rho = (pts[i].m - pts[i - 1].m) / (V1 - V0);  // per unit a^2 c
+    Iz += rho * (V1 * c1 * c1 - V0 * c0 * c0);
+    IR += rho * 2 * (V1 * a1 * a1 - V0 * a0 * a0);
+  }
+  const double f_profile = 1 - std::sqrt(Iz / (IR / 2));
+  const BodyLayout layout = plan_body_shells(sp.equivalent, 5000);
+  BodyOptions bo;
+  bo.particles = 5000;
+  sph::Particles body = place_body(sp.equivalent, layout, bo);
+  spin_up_body(body, sp);
+  const auto x = body.vec(sph::Field::position), v = body.vec(sph::Field::velocity);
+  const auto m = body.real(sph::Field::mass);
+  double z2 = 0, R2 = 0, L = 0;
+  for (std::size_t i = 0; i < body.size(); ++i) {
+    z2 += m[i] * x.z[i] * x.z[i];
+    R2 += m[i] * (x.x[i] * x.x[i] + x.y[i] * x.y[i]);
+    L += m[i] * (x.x[i] * v.y[i] - x.y[i] * v.x[i]);
+  }
+  const double f_placed = 1 - std::sqrt(z2 / (R2 / 2));
+  EXPECT_NEAR(f_placed / f_profile, 1.0, 0.01) << f_placed << " against " << f_profile;
+  EXPECT_NEAR(L / sp.angular_momentum, 1.0, 0.01);
 }
 
 }  // namespace

@@ -10,13 +10,13 @@
 //    issue's bound; tree gravity is not pairwise antisymmetric, so it is not exact);
 //  - the RMS speed in the frame rotating at the profile's Omega: below 1% of v_esc (the relax
 //    criterion's bound).
-// The angular momentum holds (measured 2.1e-4 over five rotations). The figure and the
-// stillness do not yet: the relaxed SPH body is 13% flatter than the placed one (11-13% at
-// 2000-10000 particles and periods 5-24 h, while the profile matches Maclaurin, the n = 1
-// polytrope's Love number, Darwin-Radau and WoMa), and released it oscillates (RMS speed in
-// the rotating frame 2.3% of v_esc after half a rotation, below 0.7% after 2.5) towards a
-// figure 20% flatter, which it then keeps. That test is DISABLED_ until the cause is found
-// (issue 23 stays open);
+// The angular momentum holds (measured 5.9e-4 over five rotations), and the relaxed body's
+// figure is within 1% of the placed one (0.0661 against 0.0655). The figure and the stillness
+// after release do not hold yet: the body oscillates (RMS speed in the rotating frame 2.2% of
+// v_esc after half a rotation, 0.5-0.7% after 2.5) towards a figure 7.6% flatter (0.0705),
+// which it then keeps; settled with u free instead of held, it goes to 0.073 directly. The
+// profile itself matches Maclaurin, the n = 1 polytrope's Love number, Darwin-Radau and WoMa.
+// That test is DISABLED_ until the cause is found (issue 23 stays open);
 // run it with --gtest_also_run_disabled_tests.
 #include <gtest/gtest.h>
 

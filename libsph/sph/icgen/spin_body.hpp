@@ -1,10 +1,16 @@
 #pragma once
 // Particles of a spinning body (icgen body --spin-period): placed on the spherical
-// equivalent's shells (body.hpp), then stretched onto the level spheroids of the rotating
-// profile (spin_profile.hpp) as WoMa does with SEAGen's shells: x and y by a(s)/s, z by c(s)/s,
-// s the particle's radius. The stretch keeps every spheroid's volume (a^2 c = s^3), so the mass
-// between two level surfaces, and hence the density, stays the profile's. Velocities are the
-// solid-body rotation Omega z x r about the z axis through the origin.
+// equivalent's shells (body.hpp), then moved onto the level spheroids of the rotating profile
+// (spin_profile.hpp): a particle at radius s and direction n goes to (a n_x', a n_y', c n_z'),
+// a = a(s), c = c(s), keeping its azimuth. Every spheroid keeps its volume (a^2 c = s^3), so
+// the mass between two levels stays the profile's. But neighbouring levels are not similar
+// (the flattening grows outward), so the layer between them is thicker at the equator than a
+// plain stretch (n' = n) assumes: per unit s and solid angle it holds
+// rho a^2 c [(a'/a) sin^2 theta + (c'/c) cos^2 theta], not rho s^2. The polar angle is
+// therefore redistributed to that weight (n_z' from the inverse of its cumulative
+// distribution). Without it the 5 h Earth's moment flattening came out 0.059 against the
+// profile's 0.066, and relaxation "flattened" the body by 13% to what the profile says.
+// Velocities are the solid-body rotation Omega z x r about the z axis through the origin.
 #include "sph/core/particles.hpp"
 #include "sph/icgen/spin_profile.hpp"
 
