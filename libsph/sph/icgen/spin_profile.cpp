@@ -237,12 +237,14 @@ SpinProfile solve_spin_profile(const ProfileSpec& spec, const Profile& spherical
       const double da = -(phi_e[j] - phi_p[j]) / (g_e + 2 * g_p * c[j] / a[j]);
       const double a_new = a[j] + da;
       ratio[j] = std::pow(s[j] / a_new, 3);  // c/a at the same volume
-      if (!(ratio[j] > 0.05) || !(ratio[j] <= 1.0 + 1e-12))
+      if (!(ratio[j] > 0.05) || !(ratio[j] <= 1.0 + 1e-6))
         throw NumericalError("spin profile: level " + std::to_string(j) + " (s = " + fmt(s[j]) +
                              " m) reached axis ratio " + fmt(ratio[j]) + " at iteration " +
                              std::to_string(it) +
                              ": the spin is near or past what the body "
                              "can hold");
+      // A level of vanishing spin may come out prolate by rounding (1e-12 with clang 14):
+      // held spherical.
       ratio[j] = std::min(ratio[j], 1.0);
     }
     // 3. Pressures from the surface inward.
