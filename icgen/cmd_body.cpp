@@ -10,10 +10,12 @@
 #include "sph/app/program.hpp"
 #include "sph/app/subcommands.hpp"
 #include "sph/core/error.hpp"
+#include "sph/core/format.hpp"
 #include "sph/icgen/body.hpp"
 #include "sph/icgen/profile.hpp"
 #include "sph/icgen/profile_check.hpp"
 #include "sph/icgen/profile_options.hpp"
+#include "sph/icgen/profile_output.hpp"
 #include "sph/icgen/relax.hpp"
 #include "sph/icgen/spin_body.hpp"
 #include "sph/icgen/spin_profile.hpp"
@@ -23,9 +25,7 @@
 namespace {
 
 std::string g(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
+  return sph::format_number(x, 17);
 }
 
 struct BodyArgs {
@@ -73,12 +73,7 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
     // The profile's warnings (e.g. a layer on its vapour branch) as `icgen profile` gives them.
     for (const auto& w : sph::icgen::profile_warnings(spherical, spec)) sph::app::warn("icgen", w);
     // A spinning body is placed by its spherical equivalent, then stretched (spin_body.hpp).
-    std::optional<sph::icgen::SpinProfile> spin;
-    if (const auto period = a->profile.spin_period()) {
-      sph::icgen::SpinOptions so;
-      so.period = *period;
-      spin = sph::icgen::solve_spin_profile(spec, spherical, so);
-    }
+    const std::optional<sph::icgen::SpinProfile> spin = a->profile.solve_spin(spec, spherical);
     const sph::icgen::Profile& p = spin ? spin->equivalent : spherical;
     const auto t1 = std::chrono::steady_clock::now();
     sph::icgen::BodyOptions o;
@@ -174,14 +169,7 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
                   layout.particles, a->particles, layout.shells.size(), p.mass, p.radius / 1e3,
                   sec(t1 - t0), relaxed ? " and relaxation" : "", sec(t2 - t1), sec(t3 - t2));
     std::cerr << line;
-    if (spin) {
-      std::snprintf(line, sizeof line,
-                    "icgen: body: spinning about z with period %.6g h: equatorial radius %.6g km, "
-                    "polar %.6g km, flattening %.4g, J2 %.4g, L = %.4g kg m^2/s (profile)\n",
-                    spin->period / 3600, spin->equatorial_radius / 1e3, spin->polar_radius / 1e3,
-                    spin->flattening, spin->J2, spin->angular_momentum);
-      std::cerr << line;
-    }
+    if (spin) std::cerr << sph::icgen::spin_summary_line(*spin, "icgen: body");
   });
 });
 

@@ -39,31 +39,21 @@ sph::app::Subcommand profile_command("icgen", [](CLI::App& parent) {
     const sph::icgen::ProfileSpec spec = options->spec();
     const sph::icgen::Profile p = sph::icgen::solve_profile(spec);
     for (const auto& w : sph::icgen::profile_warnings(p, spec)) sph::app::warn("icgen", w);
-    if (const auto period = options->spin_period()) {
-      sph::icgen::SpinOptions so;
-      so.period = *period;
-      const sph::icgen::SpinProfile sp = sph::icgen::solve_spin_profile(spec, p, so);
-      emit(*output, sph::icgen::spin_profile_csv(sp));
-      if (!summary->empty()) emit(*summary, sph::icgen::spin_profile_summary_json(sp, spec));
-      char line[320];
-      std::snprintf(line, sizeof line,
-                    "icgen: profile: spinning with period %.6g h: equatorial radius %.6g km, "
-                    "polar %.6g km, flattening %.4g, J2 %.4g, L = %.4g kg m^2/s (%d iterations, "
-                    "equator-pole potential mismatch %.1e)\n",
-                    sp.period / 3600, sp.equatorial_radius / 1e3, sp.polar_radius / 1e3,
-                    sp.flattening, sp.J2, sp.angular_momentum, sp.iterations,
-                    sp.potential_mismatch);
-      std::cerr << line;
+    const auto sp = options->solve_spin(spec, p);
+    if (sp) {
+      emit(*output, sph::icgen::spin_profile_csv(*sp));
+      if (!summary->empty()) emit(*summary, sph::icgen::spin_profile_summary_json(*sp, spec));
+      std::cerr << sph::icgen::spin_summary_line(*sp, "icgen: profile");
     } else {
       emit(*output, sph::icgen::profile_csv(p));
       if (!summary->empty()) emit(*summary, sph::icgen::profile_summary_json(p, spec));
     }
     char line[256];
     std::snprintf(line, sizeof line,
-                  "icgen: profile: M = %.6g kg, R = %.6g km, P_c = %.4g Pa, |m(0)|/M = %.1e "
+                  "icgen: profile: %sM = %.6g kg, R = %.6g km, P_c = %.4g Pa, |m(0)|/M = %.1e "
                   "(tolerance %.1e), %zu rows\n",
-                  p.mass, p.radius / 1e3, p.P_center, p.centre_mass_residual, p.tolerance,
-                  p.points.size());
+                  sp ? "the non-rotating body it starts from: " : "", p.mass, p.radius / 1e3,
+                  p.P_center, p.centre_mass_residual, p.tolerance, p.points.size());
     std::cerr << line;
   });
 });

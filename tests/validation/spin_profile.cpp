@@ -28,6 +28,13 @@ double maclaurin_q(double e) {
   return 2 * r * (3 - 2 * e2) * std::asin(e) / (e2 * e) - 6 * (1 - e2) / e2;
 }
 
+/// `spec` (whose spherical profile is `sphere`) spinning with a period of `seconds`.
+SpinProfile spinning(const ProfileSpec& spec, const Profile& sphere, double seconds) {
+  SpinOptions o;
+  o.period = seconds;
+  return solve_spin_profile(spec, sphere, o);
+}
+
 ProfileSpec uniform_body(double rho) {
   ProfileSpec spec;
   spec.layers = {ProfileLayer{incompressible_eos(rho), 1.0, Thermal{}}};
@@ -53,9 +60,9 @@ TEST(SpinProfile, UniformBodyIsTheMaclaurinSpheroid) {
   const Profile sphere = solve_profile(spec);
   for (double e_true : {0.2, 0.4, 0.6, 0.8}) {
     const double q = maclaurin_q(e_true);
-    SpinOptions o;
-    o.period = 2 * constants::pi / std::sqrt(q * constants::pi * spec.gravitational_constant * rho);
-    const SpinProfile sp = solve_spin_profile(spec, sphere, o);
+    const double period =
+        2 * constants::pi / std::sqrt(q * constants::pi * spec.gravitational_constant * rho);
+    const SpinProfile sp = spinning(spec, sphere, period);
     const double e = std::sqrt(1 - std::pow(sp.polar_radius / sp.equatorial_radius, 2));
     EXPECT_NEAR(e / e_true, 1.0, 1e-6) << "q = " << q;
     // Volume (and mass) of the uniform body unchanged: a^2 c = R^3.
@@ -73,9 +80,8 @@ TEST(SpinProfile, VanishingSpinGivesTheSphericalProfile) {
   // 3.6e-7 to 1.1e-6).
   const ProfileSpec spec = earth_iron_granite();
   const Profile sphere = solve_profile(spec);
-  SpinOptions o;
-  o.period = 1e6 * 3600;
-  const SpinProfile sp = solve_spin_profile(spec, sphere, o);
+  const double period = 1e6 * 3600;
+  const SpinProfile sp = spinning(spec, sphere, period);
   EXPECT_NEAR(sp.equivalent.radius / sphere.radius, 1.0, 3e-6);
   EXPECT_NEAR(sp.equivalent.layer_radii[0] / sphere.layer_radii[0], 1.0, 3e-6);
   EXPECT_NEAR(sp.equivalent.P_center / sphere.P_center, 1.0, 3e-6);
@@ -96,10 +102,9 @@ TEST(SpinProfile, SlowlyRotatingPolytropeHasItsLoveNumber) {
   spec.surface_pressure = 1e-2;
   spec.rows = 1600;
   const Profile sphere = solve_profile(spec);
-  SpinOptions o;
-  o.period = 5000 * 3600.0;
-  const SpinProfile sp = solve_spin_profile(spec, sphere, o);
-  const double Omega = 2 * constants::pi / o.period, a = sp.equatorial_radius;
+  const double period = 5000 * 3600.0;
+  const SpinProfile sp = spinning(spec, sphere, period);
+  const double Omega = 2 * constants::pi / period, a = sp.equatorial_radius;
   const double m = Omega * Omega * a * a * a / (spec.gravitational_constant * *spec.mass);
   const double k2 = 15 / (constants::pi * constants::pi) - 1;
   EXPECT_NEAR(sp.flattening / m, (1 + k2) / 2, 2e-3 * (1 + k2) / 2);
@@ -113,10 +118,9 @@ TEST(SpinProfile, LayeredEarthFollowsClairautAndKeepsItsMass) {
   const ProfileSpec spec = earth_iron_granite();
   const Profile sphere = solve_profile(spec);
   for (double hours : {24.0, 10.0}) {
-    SpinOptions o;
-    o.period = hours * 3600;
-    const SpinProfile sp = solve_spin_profile(spec, sphere, o);
-    const double Omega = 2 * constants::pi / o.period, a = sp.equatorial_radius;
+    const double period = hours * 3600;
+    const SpinProfile sp = spinning(spec, sphere, period);
+    const double Omega = 2 * constants::pi / period, a = sp.equatorial_radius;
     const double m = Omega * Omega * a * a * a / (spec.gravitational_constant * *spec.mass);
     const double clairaut = (2 * sp.flattening - m) / 3;
     EXPECT_NEAR(sp.J2 / clairaut, 1.0, 3 * sp.flattening) << hours << " h";
@@ -142,10 +146,9 @@ TEST(SpinProfile, LayeredEarthFollowsClairautAndKeepsItsMass) {
 TEST(SpinProfile, SpinFasterThanTheBodyCanHoldIsRefused) {
   const ProfileSpec spec = earth_iron_granite();
   const Profile sphere = solve_profile(spec);
-  SpinOptions o;
-  o.period = 1.0 * 3600;  // 1 h: the equator of an Earth-mass body would orbit at ~1.4 h
   try {
-    (void)solve_spin_profile(spec, sphere, o);
+    // 1 h: the equator of an Earth-mass body would orbit at ~1.4 h.
+    (void)spinning(spec, sphere, 1.0 * 3600);
     FAIL() << "a 1 h Earth was accepted";
   } catch (const sph::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("--spin-period"), std::string::npos) << e.what();
@@ -180,9 +183,8 @@ TEST(SpinProfile, PlacedParticlesCarryTheProfilesFigure) {
   // gave 10% too little. And the angular momentum C Omega within 1% (measured 0.1%).
   const ProfileSpec spec = earth_iron_granite();
   const Profile sphere = solve_profile(spec);
-  SpinOptions o;
-  o.period = 5 * 3600.0;
-  const SpinProfile sp = solve_spin_profile(spec, sphere, o);
+  const double period = 5 * 3600.0;
+  const SpinProfile sp = spinning(spec, sphere, period);
   const auto& pts = sp.equivalent.points;
   double Iz = 0, IR = 0;
   for (std::size_t i = 1; i < pts.size(); ++i) {

@@ -11,20 +11,17 @@
 
 #include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
+#include "sph/core/format.hpp"
 #include "sph/icgen/body.hpp"
 
 namespace sph::icgen {
 namespace {
 
 std::string g17(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
+  return format_number(x, 17);
 }
 std::string g6(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
+  return format_number(x, 6);
 }
 
 struct Radial {

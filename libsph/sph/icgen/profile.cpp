@@ -42,6 +42,8 @@
 #include <string>
 
 #include "sph/core/error.hpp"
+#include "sph/core/format.hpp"
+#include "sph/icgen/profile_check.hpp"
 #include "sph/icgen/profile_layer.hpp"
 
 namespace sph::icgen {
@@ -63,12 +65,6 @@ constexpr long max_steps = 2000000;
 constexpr int NY = 4;
 using State = std::array<double, NY>;
 enum : int { iM = 0, iLnP = 1, iLnT = 2, iI = 3 };
-
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
 
 class Sweep;
 
@@ -130,8 +126,8 @@ class Sweep {
   void rethrow(int status, const char* what, double r) {
     if (error) std::rethrow_exception(error);
     throw NumericalError(std::string("profile: ") + what + " failed (GSL status " +
-                         std::to_string(status) + ") at r = " + fmt(r) + " m for R = " + fmt(R_) +
-                         " m, M = " + fmt(M_) + " kg");
+                         std::to_string(status) + ") at r = " + format_number(r) + " m for R = " +
+                         format_number(R_) + " m, M = " + format_number(M_) + " kg");
   }
   LayerRelation make_context(std::size_t k, double r_top, double P_top, double T_top) const {
     const LayerRelation ctx = LayerRelation::anchored(spec_.layers[k], P_top, T_top);
@@ -147,18 +143,20 @@ class Sweep {
                             double K) const {
     const LayerEos& eos = spec_.layers[k].eos;
     const double rho_ref = eos.reference_density, a = spec_.layers[k].thermal.exponent;
-    if (!(rho_ref > 0) || !(rho_top < 0.1 * rho_ref) || !(a > 0)) return;
+    if (!on_vapour_branch(rho_top, rho_ref) || !(a > 0)) return;
     // The outer layer's top is the surface, whatever the radius; an inner top moves with the
-    // trial radius, so it is named by its pressure.
-    const std::string where = k + 1 == spec_.layers.size()
-                                  ? "the surface ("
-                                  : "the layer's top (r = " + fmt(r_top) + " m in a trial body, ";
+    // trial radius, so its radius is named as a trial's.
+    const std::string where =
+        k + 1 == spec_.layers.size()
+            ? "the surface ("
+            : "the layer's top (r = " + format_number(r_top) + " m in a trial body, ";
     throw InputError(
         "layer " + std::to_string(k + 1) + " (" + eos.name + ")",
-        "power=" + fmt(a) + " cannot hold: at " + where + "P = " + fmt(P_top) +
-            " Pa, T = " + fmt(T_top) + " K) the EOS gives the vapour density " + fmt(rho_top) +
-            " kg/m^3, so T = K rho^" + fmt(a) + " anchored there reaches " +
-            fmt(K * std::pow(rho_ref, a)) + " K at the reference density " + fmt(rho_ref) +
+        "power=" + format_number(a) + " cannot hold: at " + where + "P = " + format_number(P_top) +
+            " Pa, T = " + format_number(T_top) + " K) the EOS gives the vapour density " +
+            format_number(rho_top) + " kg/m^3, so T = K rho^" + format_number(a) +
+            " anchored there reaches " + format_number(K * std::pow(rho_ref, a)) +
+            " K at the reference density " + format_number(rho_ref) +
             " kg/m^3; lower the surface temperature, raise the surface pressure, or give this "
             "layer its own profile (" +
             eos.name + ":FRACTION:isothermal or :adiabatic)");
@@ -362,7 +360,8 @@ void check_spec(const ProfileSpec& spec) {
     const auto& l = spec.layers[k];
     const std::string where = "layer " + std::to_string(k + 1) + " (" + l.eos.name + ")";
     if (!(l.mass_fraction > 0) || !(l.mass_fraction <= 1))
-      throw InputError(where, "mass fraction " + fmt(l.mass_fraction) + " is not in (0, 1]");
+      throw InputError(where,
+                       "mass fraction " + format_number(l.mass_fraction) + " is not in (0, 1]");
     if (!l.eos.density || !l.eos.internal_energy)
       throw InputError(where, "material has no density(P, T) or internal_energy(rho, T)");
     if (l.thermal.kind == ThermalKind::adiabatic && !l.eos.adiabatic_dT_dP)
@@ -370,21 +369,21 @@ void check_spec(const ProfileSpec& spec) {
     sum += l.mass_fraction;
   }
   if (std::abs(sum - 1.0) > 1e-9)
-    throw InputError("layers", "mass fractions sum to " + fmt(sum) + ", not 1");
+    throw InputError("layers", "mass fractions sum to " + format_number(sum) + ", not 1");
   if (spec.mass.has_value() == spec.radius.has_value())
     throw InputError("profile", "give exactly one of mass and radius");
   if (spec.mass && !(*spec.mass > 0 && std::isfinite(*spec.mass)))
-    throw InputError("mass", "must be positive and finite, got " + fmt(*spec.mass));
+    throw InputError("mass", "must be positive and finite, got " + format_number(*spec.mass));
   if (spec.radius && !(*spec.radius > 0 && std::isfinite(*spec.radius)))
-    throw InputError("radius", "must be positive and finite, got " + fmt(*spec.radius));
+    throw InputError("radius", "must be positive and finite, got " + format_number(*spec.radius));
   if (!(spec.surface_pressure > 0 && std::isfinite(spec.surface_pressure)))
     throw InputError("surface pressure", "must be positive (the profile integrates ln P), got " +
-                                             fmt(spec.surface_pressure));
+                                             format_number(spec.surface_pressure));
   if (!(spec.surface_temperature > 0 && std::isfinite(spec.surface_temperature)))
     throw InputError("surface temperature",
-                     "must be positive, got " + fmt(spec.surface_temperature));
+                     "must be positive, got " + format_number(spec.surface_temperature));
   if (!(spec.tolerance >= 1e-12 && spec.tolerance <= 1e-2))
-    throw InputError("tolerance", "must be in [1e-12, 1e-2], got " + fmt(spec.tolerance));
+    throw InputError("tolerance", "must be in [1e-12, 1e-2], got " + format_number(spec.tolerance));
   if (spec.rows < 16 || spec.rows > 10000000)
     throw InputError("rows", "must be in [16, 1e7], got " + std::to_string(spec.rows));
 }
@@ -509,8 +508,9 @@ Profile solve_profile(const ProfileSpec& spec) {
   out.rho_center = c.rho;
   out.T_center = c.T;
   if (!(out.centre_mass_residual <= spec.tolerance))
-    throw NumericalError("profile: the mass left at the centre, " + fmt(out.centre_mass_residual) +
-                         " of the total, exceeds the tolerance " + fmt(spec.tolerance));
+    throw NumericalError("profile: the mass left at the centre, " +
+                         format_number(out.centre_mass_residual) +
+                         " of the total, exceeds the tolerance " + format_number(spec.tolerance));
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "sph/core/error.hpp"
+#include "sph/core/format.hpp"
 #include "sph/eos/material_ids.hpp"
 
 namespace sph::icgen {
@@ -17,12 +18,6 @@ std::string known_names() {
     s += m.name;
   }
   return s;
-}
-
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
 }
 
 }  // namespace
@@ -51,15 +46,15 @@ LayerArg parse_layer_arg(std::string_view text, const std::string& where) {
     const double f = std::strtod(parts[1].c_str(), &end);
     if (end == parts[1].c_str() + parts[1].size()) {
       if (!(f > 0 && f <= 1))
-        throw InputError(where, "mass fraction " + parts[1] + " of layer " + quoted +
-                                    " is not in (0, 1]");
+        throw InputError(where,
+                         "mass fraction " + parts[1] + " of layer " + quoted + " is not in (0, 1]");
       arg.mass_fraction = f;
     } else if (parts.size() == 2) {
       // "granite:adiabatic": a thermal spec where the fraction would be (the rest).
       arg.thermal = parse_thermal(parts[1], where + " " + quoted);
     } else {
-      throw InputError(where, "mass fraction '" + parts[1] + "' of layer " + quoted +
-                                  " is not a number");
+      throw InputError(where,
+                       "mass fraction '" + parts[1] + "' of layer " + quoted + " is not a number");
     }
   }
   if (parts.size() == 3) arg.thermal = parse_thermal(parts[2], where + " " + quoted);
@@ -83,15 +78,16 @@ std::vector<double> resolve_mass_fractions(const std::vector<LayerArg>& layers,
   // 1e-6: fractions are typed with a few digits; a sum off by more is a mistake, not rounding.
   constexpr double slack = 1e-6;
   if (sum > 1.0 + slack)
-    throw InputError(where, "mass fractions sum to " + fmt(sum) + " > 1");
+    throw InputError(where, "mass fractions sum to " + format_number(sum) + " > 1");
   if (!layers.back().mass_fraction) {
     f.back() = 1.0 - sum;
     if (!(f.back() > slack))
       throw InputError(where, "nothing is left for the last layer '" + layers.back().text +
-                                  "' (the others sum to " + fmt(sum) + ")");
+                                  "' (the others sum to " + format_number(sum) + ")");
   } else if (std::abs(sum - 1.0) > slack) {
-    throw InputError(where, "mass fractions sum to " + fmt(sum) +
-                                ", not 1 (leave the last layer's fraction out to give it the rest)");
+    throw InputError(where,
+                     "mass fractions sum to " + format_number(sum) +
+                         ", not 1 (leave the last layer's fraction out to give it the rest)");
   }
   // Exact sum 1 for the solver.
   double total = 0;

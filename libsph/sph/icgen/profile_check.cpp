@@ -12,7 +12,7 @@ std::vector<std::string> profile_warnings(const Profile& p, const ProfileSpec& s
     const double rho_ref = eos.reference_density;
     if (!std::isfinite(rho_ref) || !(rho_ref > 0)) continue;
     const ProfilePoint top = p.at(p.layer_radii[k], static_cast<int>(k));
-    if (top.rho < 0.1 * rho_ref) {
+    if (on_vapour_branch(top.rho, rho_ref)) {
       char buf[400];
       std::snprintf(buf, sizeof buf,
                     "layer %zu (%s): density %.4g kg/m^3 at its top (P = %.4g Pa, T = %.4g K) is "

@@ -6,16 +6,11 @@
 #include <string>
 
 #include "sph/core/error.hpp"
+#include "sph/core/format.hpp"
 #include "sph/core/root.hpp"
 
 namespace sph::icgen {
 namespace {
-
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
 
 /// Density of a power-law layer at pressure P: the root of P(rho, K rho^a) = P, one equation
 /// in rho alone (WoMa solves the same one by bisection). The root taken is the one that
@@ -50,9 +45,10 @@ double power_law_density(const LayerEos& eos, double P, double T_top, double rho
     x0 = x1;
     g0 = g1;
   }
-  throw NumericalError("profile: power-law temperature T = K rho^" + fmt(a) + " of layer '" + name +
-                       "' gives no density at P = " + fmt(P) + " Pa (searched from " + fmt(hint) +
-                       " to " + fmt(std::exp(x0)) + " kg/m^3)");
+  throw NumericalError("profile: power-law temperature T = K rho^" + format_number(a) +
+                       " of layer '" + name + "' gives no density at P = " + format_number(P) +
+                       " Pa (searched from " + format_number(hint) + " to " +
+                       format_number(std::exp(x0)) + " kg/m^3)");
 }
 
 }  // namespace
@@ -98,8 +94,8 @@ void LayerRelation::local(double P, double T_state, double& rho, double& T) cons
     }
   }
   if (!(rho > 0) || !std::isfinite(rho))
-    throw NumericalError("profile: layer '" + eos.name + "' gives density " + fmt(rho) +
-                         " at P = " + fmt(P) + " Pa, T = " + fmt(T) + " K");
+    throw NumericalError("profile: layer '" + eos.name + "' gives density " + format_number(rho) +
+                         " at P = " + format_number(P) + " Pa, T = " + format_number(T) + " K");
 }
 
 }  // namespace sph::icgen

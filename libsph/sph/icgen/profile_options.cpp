@@ -6,6 +6,7 @@
 
 #include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
+#include "sph/core/format.hpp"
 #include "sph/eos/material_ids.hpp"
 #include "sph/eos/materials.hpp"
 #include "sph/icgen/profile_args.hpp"
@@ -14,15 +15,9 @@
 namespace sph::icgen {
 namespace {
 
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
-
 double positive(double x, const char* option) {
   if (!(x > 0) || !std::isfinite(x))
-    throw InputError(option, "must be a positive number, got " + fmt(x));
+    throw InputError(option, "must be a positive number, got " + format_number(x));
   return x;
 }
 
@@ -67,6 +62,15 @@ std::optional<double> ProfileOptions::spin_period() const {
   return positive(*spin_period_hours, "--spin-period") * 3600.0;
 }
 
+std::optional<SpinProfile> ProfileOptions::solve_spin(const ProfileSpec& spec,
+                                                      const Profile& spherical) const {
+  const auto period = spin_period();
+  if (!period) return std::nullopt;
+  SpinOptions o;
+  o.period = *period;
+  return solve_spin_profile(spec, spherical, o);
+}
+
 ProfileSpec ProfileOptions::spec() const {
   ProfileSpec s;
   if (!mass && !radius) throw UsageError("give --mass or --radius");
@@ -81,7 +85,7 @@ ProfileSpec ProfileOptions::spec() const {
   s.surface_pressure = positive(surface_pressure, "--surface-pressure");
   s.surface_temperature = positive(surface_temperature, "--surface-temperature");
   if (!(tolerance >= 1e-12 && tolerance <= 1e-2))
-    throw InputError("--tolerance", "must be in [1e-12, 1e-2], got " + fmt(tolerance));
+    throw InputError("--tolerance", "must be in [1e-12, 1e-2], got " + format_number(tolerance));
   if (rows < 16 || rows > 10000000)
     throw InputError("--profile-rows", "must be in [16, 1e7], got " + std::to_string(rows));
   s.tolerance = tolerance;

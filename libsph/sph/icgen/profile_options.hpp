@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sph/icgen/profile.hpp"
+#include "sph/icgen/spin_profile.hpp"
 
 namespace sph::icgen {
 
@@ -32,6 +33,8 @@ struct ProfileOptions {
 
   /// The spin period in seconds, checked (> 0, finite); absent without --spin-period.
   std::optional<double> spin_period() const;
+  /// With --spin-period, the rotating body of `spec` (spherical = solve_profile(spec)).
+  std::optional<SpinProfile> solve_spin(const ProfileSpec& spec, const Profile& spherical) const;
 
   /// The solver's spec with real materials (profile_materials.hpp). Throws InputError naming
   /// the option and its value for bad input (unknown material, fractions, negative mass, a

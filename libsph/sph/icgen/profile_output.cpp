@@ -126,4 +126,16 @@ std::string summary(const Profile& p, const ProfileSpec& spec, bool more) {
 
 }  // namespace
 
+std::string spin_summary_line(const SpinProfile& sp, const std::string& program) {
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "%s: spinning about z with period %.6g h: equatorial radius %.6g km, polar %.6g "
+                "km, flattening %.4g, J2 %.4g, L = %.4g kg m^2/s (%d iterations, equator-pole "
+                "potential mismatch %.1e)\n",
+                program.c_str(), sp.period / 3600, sp.equatorial_radius / 1e3,
+                sp.polar_radius / 1e3, sp.flattening, sp.J2, sp.angular_momentum, sp.iterations,
+                sp.potential_mismatch);
+  return line;
+}
+
 }  // namespace sph::icgen

@@ -31,4 +31,8 @@ std::string spin_profile_csv(const SpinProfile& profile);
 /// spin_iterations, spin_potential_mismatch.
 std::string spin_profile_summary_json(const SpinProfile& profile, const ProfileSpec& spec);
 
+/// One line for standard error: `PROGRAM: spinning about z with period ... h: equatorial
+/// radius, polar radius, flattening, J2, L (iterations, potential mismatch)`.
+std::string spin_summary_line(const SpinProfile& profile, const std::string& program);
+
 }  // namespace sph::icgen

@@ -277,10 +277,7 @@ RelaxReport relax_body(Particles& body, const Profile& profile, const BodyLayout
     for (auto& xi : x[k]) xi -= c[static_cast<std::size_t>(k)];
     std::fill(v[k].begin(), v[k].end(), 0.0);
   }
-  for (std::size_t i = 0; omega != 0 && i < body.size(); ++i) {
-    v.x[i] = -omega * x.y[i];
-    v.y[i] = omega * x.x[i];
-  }
+  if (omega != 0) set_solid_body_rotation(body, omega);
   rep.rms_met = rep.rms_speed < o.rms_criterion * rep.rms_scale();
   rep.density_met = rep.after.interior_met();
   rep.wall_seconds =
@@ -346,9 +343,11 @@ std::string format_relax_report(const RelaxReport& r, const RelaxOptions& o) {
     }
     return t;
   };
-  s += "icgen: relax: shells are the placement's (each layer in shells about one particle "
-       "spacing thick, none straddling a layer boundary), a particle in the one its radius about "
-       "the centre of mass falls in\n";
+  s += std::string(
+           "icgen: relax: shells are the placement's (each layer in shells about one "
+           "particle spacing thick, none straddling a layer boundary), a particle in the "
+           "one its radius about the centre of mass falls in") +
+       (o.spin ? " (the volume-equivalent radius of its level spheroid)\n" : "\n");
   s += "icgen: relax: relaxed shell errors (r km:layer:%, " + est +
        " estimate): " + table(r.after) + "\n";
   if (o.density_estimate != scene::DensityEstimate::standard)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 
 namespace sph::icgen {
 
@@ -31,8 +32,6 @@ double redistributed_cosine(double mu, double alpha, double gamma) {
 
 void spin_up_body(Particles& body, const SpinProfile& spin) {
   auto x = body.vec(Field::position);
-  auto v = body.vec(Field::velocity);
-  const double omega = spin.angular_velocity;
   const double R = spin.equivalent.radius;
   const std::size_t n = body.size();
 #pragma omp parallel for schedule(static)
@@ -58,6 +57,16 @@ void spin_up_body(Particles& body, const SpinProfile& spin) {
       x.y[i] = a * sin_new * cy;
       x.z[i] = c * mu_new;
     }
+  }
+  set_solid_body_rotation(body, spin.angular_velocity);
+}
+
+void set_solid_body_rotation(Particles& body, double omega) {
+  const auto x = std::as_const(body).vec(Field::position);
+  auto v = body.vec(Field::velocity);
+  const std::size_t n = body.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
     v.x[i] = -omega * x.y[i];
     v.y[i] = omega * x.x[i];
     v.z[i] = 0.0;

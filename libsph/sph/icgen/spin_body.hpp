@@ -20,6 +20,10 @@ namespace sph::icgen {
 /// spheroids and give it the solid-body velocity of `spin`.
 void spin_up_body(Particles& body, const SpinProfile& spin);
 
+/// Velocities of solid-body rotation Omega z x r about the z axis through the origin:
+/// (-Omega y, Omega x, 0).
+void set_solid_body_rotation(Particles& body, double omega);
+
 /// The volume-equivalent radius s of the level spheroid through (x, y, z): the root of
 /// (x^2 + y^2) / a(s)^2 + z^2 / c(s)^2 = 1 (bisection; beyond the surface, the surface's
 /// axis ratios extended).

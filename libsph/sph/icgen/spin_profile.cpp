@@ -37,11 +37,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
+#include "sph/core/format.hpp"
 #include "sph/icgen/profile_layer.hpp"
 
 namespace sph::icgen {
@@ -50,9 +50,7 @@ namespace {
 constexpr double pi = constants::pi;
 
 std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
+  return format_number(x, 6);
 }
 
 /// One midpoint step of an adiabatic layer's temperature from (P, T) to P_below: T at the
@@ -198,6 +196,7 @@ SpinProfile solve_spin_profile(const ProfileSpec& spec, const Profile& spherical
   for (std::size_t j = 1; j <= n; ++j) top[static_cast<std::size_t>(layer[j - 1])] = j;
 
   std::vector<double> phi_e(n + 1), phi_p(n + 1), phi(n + 1), T(n + 1);
+  std::vector<double> ratio(n + 1, 1.0);  // each level's c / a, as the shape step sets it
   SpinProfile out;
   out.period = o.period;
   out.angular_velocity = Omega;
@@ -222,7 +221,6 @@ SpinProfile solve_spin_profile(const ProfileSpec& spec, const Profile& spherical
       mismatch = std::max(mismatch, std::abs(phi_e[j] - phi_p[j]) / std::abs(phi[j]));
     }
     // 2. Shapes at fixed volume.
-    std::vector<double> ratio(n + 1, 1.0);  // c / a
     for (std::size_t j = 1; j <= n; ++j) {
       const double g_p = G * m[j] / (s[j] * s[j]), g_e = g_p - Omega * Omega * a[j];
       if (!(g_e > 0))
