@@ -1,9 +1,13 @@
-// analyze remnants SNAP [--format tsv|json]: bound-mass iteration (sph/analysis/remnants.hpp).
+// analyze remnants SNAP [--format tsv|json] [--surface FILE.vtp]: bound-mass iteration
+// (sph/analysis/remnants.hpp), then each remnant's shape (sph/analysis/remnant_shape.hpp).
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "sph/analysis/remnant_shape.hpp"
 #include "sph/analysis/remnants.hpp"
+#include "sph/analysis/shape_surface_vtp.hpp"
 #include "sph/app/program.hpp"
 #include "sph/app/subcommands.hpp"
 #include "sph/io/snapshot.hpp"
@@ -13,8 +17,9 @@
 namespace {
 
 struct Options {
-  std::string input, format = "tsv", criterion = "energy", potential = "auto", write_ids;
+  std::string input, format = "tsv", criterion = "energy", potential = "auto", write_ids, surface;
   sph::analysis::RemnantOptions r;
+  sph::analysis::ShapeOptions shape;
   bool no_merge = false;
 };
 
@@ -61,6 +66,15 @@ sph::app::Subcommand remnants_command("analyze", [](CLI::App& parent) {
   cmd->add_option("--write-ids", o->write_ids,
                   "write the snapshot with RemnantIDs (1 = largest, 0 = none) to this file")
       ->check(sph::app::not_standard_output());
+  cmd->add_option("--alpha-spacings", o->shape.alpha_spacings,
+                  "alpha-shape radius in typical particle spacings (m/rho)^(1/3) for the "
+                  "remnants' volume and surface")
+      ->check(sph::app::positive_number())
+      ->capture_default_str();
+  cmd->add_option("--surface", o->surface,
+                  "write every remnant's alpha-shape surface (triangles with a RemnantID cell "
+                  "array) to this VTK PolyData file (.vtp)")
+      ->check(sph::app::not_standard_output());
   cmd->callback([o] {
     sph::io::ReadOptions read;
     read.required = {sph::Field::position, sph::Field::velocity, sph::Field::mass,
@@ -73,11 +87,19 @@ sph::app::Subcommand remnants_command("analyze", [](CLI::App& parent) {
     if (o->potential == "monopole") o->r.potential = PotentialMethod::monopole;
     o->r.criterion = o->criterion == "miluphcuda" ? sph::analysis::BoundCriterion::miluphcuda
                                                   : sph::analysis::BoundCriterion::energy;
-    const auto res = sph::analysis::find_remnants(snap.particles, o->r);
+    auto res = sph::analysis::find_remnants(snap.particles, o->r);
     if (!res.converged)
       sph::app::warn("analyze", o->input + ": bound-mass iteration did not converge in " +
                                     std::to_string(o->r.max_iterations) +
                                     " iterations; the last membership is reported");
+    std::vector<sph::analysis::ShapeSurface> surfaces;
+    sph::analysis::add_remnant_shapes(snap.particles, res, o->shape,
+                                      o->surface.empty() ? nullptr : &surfaces);
+    if (!o->surface.empty()) {
+      std::vector<std::int64_t> ids;
+      for (const auto& g : res.table.groups) ids.push_back(g.id);
+      sph::analysis::write_surface_vtp(o->surface, surfaces, ids);
+    }
     if (!o->write_ids.empty())
       analyze_cli::write_with_ids(o->write_ids, snap, sph::Field::remnant_id, res.remnant_id);
     if (o->format == "tsv")

@@ -3,7 +3,20 @@
 file(GLOB_RECURSE SPH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sph/*.cpp)
 file(GLOB_RECURSE SPH_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sph/*.hpp)
 
-add_library(sph STATIC ${SPH_SOURCES} ${SPH_HEADERS})
+# The files that include CGAL (remnant shapes) are compiled apart, with CGAL's usage
+# requirements: CGAL::CGAL adds -frounding-math (its interval filters switch the rounding mode),
+# which the hot loops of the rest of the library should not get. CGAL stays out of public
+# headers; the library links CGAL's libraries (GMP, MPFR) privately.
+set(SPH_CGAL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sph/analysis/remnant_shape.cpp)
+list(REMOVE_ITEM SPH_SOURCES ${SPH_CGAL_SOURCES})
+add_library(sph_cgal OBJECT ${SPH_CGAL_SOURCES})
+target_include_directories(sph_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(sph_cgal SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(sph_cgal PRIVATE CGAL::CGAL Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_compile_options(sph_cgal PRIVATE ${SPH_WARNINGS})
+set_target_properties(sph_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_library(sph STATIC ${SPH_SOURCES} ${SPH_HEADERS} $<TARGET_OBJECTS:sph_cgal>)
 add_library(sph::sph ALIAS sph)
 target_include_directories(sph PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
@@ -12,7 +25,9 @@ target_include_directories(sph SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sph
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX toml11::toml11
   PUBLIC CLI11::CLI11
-  PRIVATE ${HDF5_LIBRARIES} ${HDF5_HL_LIBRARIES} GSL::gsl ${VTK_LIBRARIES})
+  PRIVATE ${HDF5_LIBRARIES} ${HDF5_HL_LIBRARIES} GSL::gsl ${VTK_LIBRARIES}
+  # CGAL's link requirements only (a static library's private links reach its users this way).
+  INTERFACE $<LINK_ONLY:CGAL::CGAL>)
 # VTK factories (XML writers, off-screen rendering) are registered where VTK is included.
 vtk_module_autoinit(TARGETS sph MODULES ${VTK_LIBRARIES})
 target_compile_options(sph PRIVATE ${SPH_WARNINGS})
@@ -23,6 +38,7 @@ target_compile_options(sph PRIVATE ${SPH_WARNINGS})
 set_source_files_properties(sph/gravity/gravity.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 if(SPH_NATIVE)
   target_compile_options(sph PUBLIC -march=native)
+  target_compile_options(sph_cgal PRIVATE -march=native)
 endif()
 target_compile_definitions(sph PUBLIC SPH_VERSION="${PROJECT_VERSION}")
 set_target_properties(sph PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -18,7 +18,9 @@ std::string format_number(double v) {
   std::snprintf(buf, sizeof buf, "%.12g", v);
   return buf;
 }
-std::string format_json_number(double v) { return std::isfinite(v) ? format_number(v) : "null"; }
+std::string format_json_number(double v) {
+  return std::isfinite(v) ? format_number(v) : "null";
+}
 
 Spin spin_about(const Particles& particles, std::span<const std::uint32_t> members,
                 const std::array<double, 3>& centre, const std::array<double, 3>& velocity) {
@@ -92,10 +94,13 @@ std::string format_tsv(const GroupTable& t) {
   s << "id\tn_particles\tmass\tmass_fraction\tx\ty\tz\tvx\tvy\tvz";
   for (auto id : t.materials) s << "\tmass_" << id;
   const bool spin = t.kind == "remnants";
-  if (spin) s << "\tspin_period\tL_x\tL_y\tL_z";
+  if (spin)
+    s << "\tspin_period\tL_x\tL_y\tL_z\taxis_b_over_a\taxis_c_over_a\tvolume_alpha\tvolume_hull"
+         "\tradius_equiv\tbulk_density";
   s << "\n";
   for (const auto& g : t.groups) {
-    s << g.id << '\t' << g.n_particles << '\t' << format_number(g.mass) << '\t' << format_number(g.mass_fraction);
+    s << g.id << '\t' << g.n_particles << '\t' << format_number(g.mass) << '\t'
+      << format_number(g.mass_fraction);
     for (double c : g.com) s << '\t' << format_number(c);
     for (double c : g.velocity) s << '\t' << format_number(c);
     for (auto id : t.materials) {
@@ -105,8 +110,13 @@ std::string format_tsv(const GroupTable& t) {
     if (spin) {
       s << '\t' << format_number(g.spin_period.value_or(std::nan("")));
       for (int c = 0; c < 3; ++c)
-        s << '\t' << format_number(g.angular_momentum ? (*g.angular_momentum)[static_cast<std::size_t>(c)]
-                                            : std::nan(""));
+        s << '\t'
+          << format_number(g.angular_momentum ? (*g.angular_momentum)[static_cast<std::size_t>(c)]
+                                              : std::nan(""));
+      const GroupShape shape = g.shape.value_or(GroupShape{});
+      for (double v : {shape.axis_b_over_a, shape.axis_c_over_a, shape.volume_alpha,
+                       shape.volume_hull, shape.radius_equiv, shape.bulk_density})
+        s << '\t' << format_number(v);
     }
     s << "\n";
   }
@@ -123,21 +133,43 @@ std::string format_json(const GroupTable& t) {
   for (std::size_t k = 0; k < t.groups.size(); ++k) {
     const auto& g = t.groups[k];
     s << (k ? ",\n  " : "\n  ") << "{\"id\": " << g.id << ", \"n_particles\": " << g.n_particles
-      << ", \"mass\": " << format_json_number(g.mass) << ", \"mass_fraction\": " << format_json_number(g.mass_fraction)
+      << ", \"mass\": " << format_json_number(g.mass)
+      << ", \"mass_fraction\": " << format_json_number(g.mass_fraction)
       << ", \"x\": " << format_json_number(g.com[0]) << ", \"y\": " << format_json_number(g.com[1])
-      << ", \"z\": " << format_json_number(g.com[2]) << ", \"vx\": " << format_json_number(g.velocity[0])
-      << ", \"vy\": " << format_json_number(g.velocity[1]) << ", \"vz\": " << format_json_number(g.velocity[2]);
+      << ", \"z\": " << format_json_number(g.com[2])
+      << ", \"vx\": " << format_json_number(g.velocity[0])
+      << ", \"vy\": " << format_json_number(g.velocity[1])
+      << ", \"vz\": " << format_json_number(g.velocity[2]);
     for (auto id : t.materials) {
       auto it = g.material_mass.find(id);
-      s << ", \"mass_" << id << "\": " << format_json_number(it == g.material_mass.end() ? 0.0 : it->second);
+      s << ", \"mass_" << id
+        << "\": " << format_json_number(it == g.material_mass.end() ? 0.0 : it->second);
     }
     if (spin) {
       s << ", \"spin_period\": " << format_json_number(g.spin_period.value_or(std::nan("")));
       const char* names[3] = {"L_x", "L_y", "L_z"};
       for (int c = 0; c < 3; ++c)
         s << ", \"" << names[c] << "\": "
-          << format_json_number(g.angular_momentum ? (*g.angular_momentum)[static_cast<std::size_t>(c)]
-                                         : std::nan(""));
+          << format_json_number(g.angular_momentum
+                                    ? (*g.angular_momentum)[static_cast<std::size_t>(c)]
+                                    : std::nan(""));
+      const GroupShape shape = g.shape.value_or(GroupShape{});
+      const std::pair<const char*, double> numbers[] = {
+          {"axis_b_over_a", shape.axis_b_over_a},
+          {"axis_c_over_a", shape.axis_c_over_a},
+          {"volume_alpha", shape.volume_alpha},
+          {"volume_hull", shape.volume_hull},
+          {"radius_equiv", shape.radius_equiv},
+          {"bulk_density", shape.bulk_density},
+          {"surface_area_alpha", shape.surface_area_alpha},
+          {"alpha_radius", shape.alpha_radius}};
+      for (const auto& [key, v] : numbers) s << ", \"" << key << "\": " << format_json_number(v);
+      const char* axis_names[3] = {"axis_a", "axis_b", "axis_c"};
+      for (std::size_t a = 0; a < 3; ++a) {
+        const auto& u = shape.axes[a];
+        s << ", \"" << axis_names[a] << "\": [" << format_json_number(u[0]) << ", "
+          << format_json_number(u[1]) << ", " << format_json_number(u[2]) << "]";
+      }
     }
     s << "}";
   }
