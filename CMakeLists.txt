@@ -25,8 +25,12 @@ find_package(toml11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(CGAL REQUIRED)
 # Only the VTK components that analyze uses: XML writers/readers (ParaView files) and the
-# imaging pipeline's PNG writer (quick-look pictures; Debian's VTK 9.1 renders only via X11).
-find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage)
+# imaging pipeline's PNG writer and FreeType text (figures drawn without a display; Debian's VTK 9.1
+# renders scenes only via X11).
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage RenderingFreeType)
+# FFmpeg's libraries encode `analyze movie`'s MP4 (Debian's libvtk9-dev depends on them).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
 if(SPH_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()

@@ -1,40 +1,40 @@
-// analyze image SNAP --field Densities -o snap.png [--projection xy|xz|yz] [--slice]:
-// quick-look PNG through VTK's imaging classes, headless (sph/analysis/quicklook_image.hpp).
+// analyze image SNAP -o snap.png: the snapshot's SPH field rendered to pixels with the run's
+// kernel, as a figure with colour bar, scale bar and time (sph/render/sph_image.hpp).
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
-#include "sph/analysis/quicklook_image.hpp"
+#include "image_options.hpp"
 #include "sph/app/program.hpp"
 #include "sph/app/subcommands.hpp"
 #include "sph/io/snapshot.hpp"
+#include "sph/render/figure.hpp"
+#include "sph/render/sph_image.hpp"
 
 namespace {
 
 struct Options {
   std::string input, output;
-  sph::analysis::ImageOptions image;
+  analyze::ImageArguments image;
 };
 
 sph::app::Subcommand image_command("analyze", [](CLI::App& parent) {
   auto* cmd = parent.add_subcommand(
-      "image", "quick-look PNG of a field: mass-weighted projection or central slice");
+      "image", "SPH rendering of a snapshot: surface density or a field, projected or cut");
   auto o = std::make_shared<Options>();
   cmd->add_option("snapshot", o->input, "snapshot (.h5/.hdf5), '-' = standard input")->required();
-  cmd->add_option("--field", o->image.field, "SWIFT dataset name, e.g. Densities, Pressures")
-      ->capture_default_str();
-  cmd->add_option("-o,--output", o->output, "PNG file")->required();
-  cmd->add_option("--projection", o->image.projection, "image plane")
-      ->check(CLI::IsMember({"xy", "xz", "yz"}))
-      ->capture_default_str();
-  cmd->add_flag("--slice", o->image.slice, "particles within h of the centre plane only");
-  cmd->add_option("--width", o->image.width, "pixels")
-      ->check(sph::app::at_least(1))
-      ->capture_default_str();
+  cmd->add_option("-o,--output", o->output, "PNG file, '-' = standard output")->required();
+  analyze::add_image_options(*cmd, o->image);
   cmd->callback([o] {
+    const auto options = analyze::image_options(o->image);
     sph::io::ReadOptions read;
-    read.required = {sph::Field::position, sph::Field::mass};
+    read.required = sph::render::fields_needed(options);
     const auto snap = sph::io::read_snapshot(o->input, read);
-    sph::analysis::write_quicklook_png(snap.particles, o->image, o->output, o->input);
+    const auto map = sph::render::render_map(snap, options, o->input);
+    const auto scale = sph::render::choose_scale(map.values, options);
+    sph::render::compose_figure(map.values, map.view.pixels_x, map.view.pixels_y, scale, map.text)
+        .write_png(o->output);
   });
 });
 

@@ -25,7 +25,7 @@ target_include_directories(sph SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sph
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX toml11::toml11
   PUBLIC CLI11::CLI11
-  PRIVATE ${HDF5_LIBRARIES} ${HDF5_HL_LIBRARIES} GSL::gsl ${VTK_LIBRARIES}
+  PRIVATE ${HDF5_LIBRARIES} ${HDF5_HL_LIBRARIES} GSL::gsl ${VTK_LIBRARIES} PkgConfig::FFMPEG
   # CGAL's link requirements only (a static library's private links reach its users this way).
   INTERFACE $<LINK_ONLY:CGAL::CGAL>)
 # VTK factories (XML writers, off-screen rendering) are registered where VTK is included.

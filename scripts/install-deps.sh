@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config clang libomp-dev
   libeigen3-dev libcgal-dev libhdf5-dev libgsl-dev libvtk9-dev
+  libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
   libtoml11-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-h5py python3-numpy python3-matplotlib

@@ -22,7 +22,7 @@
 #   thresholds.tsv       mass above each threshold, projectile and target (peak_pressure.py)
 #   peak_pressure.png    peak pressure in the impact plane at pre-impact positions (as the
 #                        seed's Fig. 4a) and at the end, log colour (peak_pressure.py)
-#   peak_slice.png       quick look from `analyze image --field PeakPressures --slice`
+#   peak_slice.png       cross-section from `analyze image --field PeakPressures --slice centre`
 # Knobs (environment):
 #   PARTICLES (30000)    target particles; the projectile gets the same particle mass
 #   PROJECTILE_KM (5)    projectile radius   TARGET_KM (20)  target radius
@@ -80,6 +80,6 @@ echo "comet-on-ice: bodies and impact set-up in $((SECONDS - start)) s; contact 
 last=$(ls "$OUT"/run/snapshot_*.h5 | sort | tail -n 1)
 "$PYTHON" "$here/peak_pressure.py" "$OUT/run" "$OUT/ic.h5" "$THRESHOLDS" "$OUT/peak_pressure.png" |
   tee "$OUT/thresholds.tsv"
-"$ANALYZE" image "$last" --field PeakPressures --projection xy --slice -o "$OUT/peak_slice.png"
+"$ANALYZE" image "$last" --field PeakPressures --projection xy --slice centre -o "$OUT/peak_slice.png"
 echo "comet-on-ice: done in $((SECONDS - start)) s; table $OUT/thresholds.tsv, maps" \
   "$OUT/peak_pressure.png and $OUT/peak_slice.png" >&2

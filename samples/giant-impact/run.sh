@@ -6,7 +6,9 @@
 #   $OUT/remnants.tsv   bound remnants of the last snapshot (analyze remnants)
 #   $OUT/disk.tsv       planet, disk and escaping matter about the largest (analyze disk)
 #   $OUT/run.pvd        the run as a ParaView time series (analyze vtk)
-#   $OUT/impact.png     quick look at the last snapshot, density in the orbit plane
+#   $OUT/impact.png     the last snapshot's surface density (SPH projection along z)
+#   $OUT/impact_slice.png  its density in the orbit plane (cross-section z = 0)
+#   $OUT/impact.mp4     every snapshot on one view and colour range
 # Knobs (environment):
 #   PARTICLES (5000)     per body
 #   RELAX_TIME (5)       settling time per body, dynamical times
@@ -67,6 +69,8 @@ last=$(ls "$OUT"/run/snapshot_*.h5 | sort | tail -n 1)
 "$ANALYZE" remnants "$last" | tee "$OUT/remnants.tsv"
 "$ANALYZE" disk "$last" > "$OUT/disk.tsv"
 "$ANALYZE" vtk "$OUT/run" -o "$OUT/run.pvd"
-"$ANALYZE" image "$last" --field Densities --projection xy -o "$OUT/impact.png"
+"$ANALYZE" image "$last" -o "$OUT/impact.png"
+"$ANALYZE" image "$last" --slice z=0 -o "$OUT/impact_slice.png"
+"$ANALYZE" movie "$OUT/run" -o "$OUT/impact.mp4" --pixels 600
 echo "giant-impact: done in $((SECONDS - start)) s; open $OUT/run.pvd in ParaView," \
-  "quick look $OUT/impact.png, remnants in $OUT/remnants.tsv, disk in $OUT/disk.tsv" >&2
+  "pictures $OUT/impact.png, $OUT/impact_slice.png and $OUT/impact.mp4, remnants in $OUT/remnants.tsv, disk in $OUT/disk.tsv" >&2

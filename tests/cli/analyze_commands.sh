@@ -67,14 +67,14 @@ assert c['disk']['n_particles'] == 0 and d['predicted_satellite_mass'] == 0, d"
 cmp -s pic.png piped.png || fail "image -o - differs from the file"
 [ ! -e ./- ] || fail "image -o - wrote a file named -"
 
-# Counts, iterations and pixels below 1 are usage errors (exit 2) naming the option, not a
+# Counts, iterations and frame rates below 1 are usage errors (exit 2) naming the option, not a
 # wrapped 2^64 - 1 (issue 25, item 9).
 for args in "remnants run/snapshot_0000.h5 --min-particles -1" \
             "remnants run/snapshot_0000.h5 --max-remnants 0" \
             "remnants run/snapshot_0000.h5 --max-iterations -5" \
             "disk run/snapshot_0000.h5 --max-iterations 0" \
             "clumps run/snapshot_0000.h5 --min-particles 0" \
-            "image run/snapshot_0000.h5 --width 0 -o w.png"; do
+            "movie run --fps 0 -o m.mp4"; do
   set +e
   # shellcheck disable=SC2086
   "$ANALYZE" $args > /dev/null 2> err.txt
