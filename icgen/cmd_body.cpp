@@ -17,6 +17,7 @@
 #include "sph/icgen/profile_options.hpp"
 #include "sph/icgen/profile_output.hpp"
 #include "sph/icgen/relax.hpp"
+#include "sph/icgen/relax_plot.hpp"
 #include "sph/icgen/spin_body.hpp"
 #include "sph/icgen/spin_profile.hpp"
 #include "sph/io/snapshot.hpp"
@@ -37,7 +38,7 @@ struct BodyArgs {
   bool relax = false;
   sph::icgen::RelaxOptions relax_options;
   bool quiet = false;
-  std::string output;
+  std::string output, plot;
 };
 
 sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
@@ -64,6 +65,9 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
                   "critically damped)")
       ->check(sph::app::positive_number());
   cmd->add_flag("--quiet", a->quiet, "no progress lines while relaxing");
+  cmd->add_option("--plot", a->plot,
+                  "with --relax: draw the shells' density errors, placed and relaxed (PNG)")
+      ->check(sph::app::not_standard_output());
   cmd->add_option("-o,--output", a->output, "snapshot file, '-' = standard output")->required();
   cmd->callback([a] {
     const auto kernel = sph::kernels::parse_kernel_type(a->kernel);
@@ -85,6 +89,8 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
     snap.particles = sph::icgen::place_body(p, layout, o);
     if (spin) sph::icgen::spin_up_body(snap.particles, *spin);
     std::optional<sph::icgen::RelaxReport> relaxed;
+    if (!a->plot.empty() && !a->relax)
+      throw sph::InputError("--plot", "draws the relax report: give --relax too");
     if (a->relax) {
       if (kernel != sph::kernels::KernelType::wendland_c2)
         throw sph::InputError("--kernel",
@@ -158,6 +164,8 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
            {"relax:steps", std::to_string(r.steps)},
            {"relax:particle_steps", g(r.particle_steps)}});
       std::cerr << sph::icgen::format_relax_report(r, a->relax_options);
+      if (!a->plot.empty())
+        sph::render::write_plot(sph::icgen::relax_plot(r, a->relax_options), a->plot);
     }
     sph::io::write_snapshot(a->output, snap);
     const auto t3 = std::chrono::steady_clock::now();

@@ -19,7 +19,7 @@ TEST(AnalysisProfile, UniformSphere) {
   const double M = 1e24, R = 1e6;
   Particles p(n);
   for (Field f : {Field::position, Field::mass, Field::pressure, Field::internal_energy,
-                  Field::material_id})
+                  Field::material_id, Field::density})
     p.require(f);
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -36,6 +36,9 @@ TEST(AnalysisProfile, UniformSphere) {
     p.real(Field::mass)[i] = M / static_cast<double>(n);
     p.real(Field::pressure)[i] = 5e9;
     p.real(Field::internal_energy)[i] = 2e5;
+    // SPH densities 1000 or 3000 by particle parity: each shell's mass-weighted mean is 2000
+    // within the parities' imbalance.
+    p.real(Field::density)[i] = i % 2 == 0 ? 1000.0 : 3000.0;
     // Iron core inside R/2, granite outside.
     p.integer(Field::material_id)[i] = x * x + y * y + z * z < 0.25 ? 100 : 101;
   }
@@ -45,12 +48,12 @@ TEST(AnalysisProfile, UniformSphere) {
   std::istringstream csv(analysis::radial_profile_csv(p, o, "test"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "r,m_enc,rho,P,T,u,material_id,frac_100,frac_101");
+  EXPECT_EQ(line, "r,m_enc,rho,P,T,u,material_id,frac_100,frac_101,rho_sph");
   const double rho0 = 3 * M / (4 * M_PI * R * R * R);
   int row = 0;
   double m_enc = 0;
   while (std::getline(csv, line)) {
-    double r, rho, P, T, uu, frac100, frac101;
+    double r, rho, P, T, uu, frac100, frac101, rho_sph;
     int mat;
     char c;
     std::istringstream s(line);
@@ -58,7 +61,7 @@ TEST(AnalysisProfile, UniformSphere) {
     std::string t;
     std::getline(s, t, ',');
     T = t == "nan" ? std::nan("") : std::stod(t);
-    s >> uu >> c >> mat >> c >> frac100 >> c >> frac101;
+    s >> uu >> c >> mat >> c >> frac100 >> c >> frac101 >> c >> rho_sph;
     EXPECT_NEAR(r, (row + 0.5) * R / 10, 1e-6 * R);
     if (row >= 3) {  // inner shells hold few particles
       EXPECT_NEAR(rho / rho0, 1.0, 0.05) << "shell " << row;
@@ -68,6 +71,9 @@ TEST(AnalysisProfile, UniformSphere) {
     EXPECT_EQ(uu, 2e5);
     EXPECT_EQ(mat, row < 5 ? 100 : 101);
     EXPECT_NEAR(frac100 + frac101, 1.0, 1e-9);  // printed to 10 digits
+    if (row >= 3) {  // a shell of n particles: parity imbalance ~ 1/sqrt(n) of 1000
+      EXPECT_NEAR(rho_sph, 2000.0, 300.0) << "shell " << row;
+    }
     ++row;
   }
   EXPECT_EQ(row, 10);

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "sph/core/error.hpp"
+#include "sph/io/numeric_table.hpp"
 
 namespace sph::analysis {
 
@@ -20,19 +21,10 @@ double ConservationReport::get(const std::string& key) const {
 
 namespace {
 
-std::vector<std::string> split_tabs(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream s(line);
-  while (std::getline(s, cell, '\t')) out.push_back(cell);
-  return out;
-}
-
 double norm3(double a, double b, double c) { return std::sqrt(a * a + b * b + c * c); }
 
-}  // namespace
-
-ConservationReport conservation_report(const std::string& path) {
+/// The run's diagnostics table, with the columns every report needs checked.
+io::NumericTable read_diagnostics(const std::string& path) {
   namespace fs = std::filesystem;
   std::string file = path;
   std::error_code ec;
@@ -45,36 +37,23 @@ ConservationReport conservation_report(const std::string& path) {
   }
   std::ifstream in(file);
   if (!in) throw InputError(file, "cannot be read");
-  std::string line;
-  if (!std::getline(in, line) || line.empty()) throw InputError(file, "is empty (no header line)");
-  const auto header = split_tabs(line);
-  std::map<std::string, std::size_t> col;
-  for (std::size_t k = 0; k < header.size(); ++k) col[header[k]] = k;
+  std::stringstream text;
+  text << in.rdbuf();
+  auto table = io::parse_numeric_table(text.str(), '\t', file);
   for (const char* need : {"step", "time", "E_kin", "E_int", "E_pot", "E_tot", "p_x", "p_y",
                            "p_z", "L_x", "L_y", "L_z", "wall_s", "updates_per_s"})
-    if (!col.count(need)) throw InputError(file, std::string("lacks the column '") + need + "'");
-  std::vector<std::vector<double>> rows;
-  std::size_t lineno = 1;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty()) continue;
-    const auto cells = split_tabs(line);
-    if (cells.size() < header.size())
-      throw InputError(file, "line " + std::to_string(lineno) + " has " +
-                                 std::to_string(cells.size()) + " columns, the header " +
-                                 std::to_string(header.size()));
-    std::vector<double> row(header.size());
-    for (std::size_t k = 0; k < header.size(); ++k) {
-      char* end = nullptr;
-      row[k] = std::strtod(cells[k].c_str(), &end);
-      if (end == cells[k].c_str() || *end != '\0')
-        throw InputError(file, "line " + std::to_string(lineno) + ", column " + header[k] +
-                                   ": not a number ('" + cells[k] + "')");
-    }
-    rows.push_back(std::move(row));
-  }
-  if (rows.empty()) throw InputError(file, "has a header but no rows");
+    if (!table.column(need)) throw InputError(file, std::string("lacks the column '") + need + "'");
+  return table;
+}
 
+}  // namespace
+
+ConservationReport conservation_report(const std::string& path) {
+  const auto table = read_diagnostics(path);
+  const auto& header = table.header;
+  const auto& rows = table.rows;
+  std::map<std::string, std::size_t> col;
+  for (std::size_t k = 0; k < header.size(); ++k) col[header[k]] = k;
   auto at = [&](std::size_t r, const char* name) { return rows[r][col.at(name)]; };
   const std::size_t n = rows.size();
   double e_scale = 0, de_max = 0, dp_max = 0, dl_max = 0, l_max = 0, p_scale = 0;
@@ -134,6 +113,36 @@ ConservationReport conservation_report(const std::string& path) {
     v.emplace_back(header[k] + "_total_s", sum);
   }
   return rep;
+}
+
+ConservationHistory conservation_history(const std::string& path) {
+  const auto t = read_diagnostics(path);
+  const auto get = [&](const char* name) { return t.values(name); };
+  const auto time = get("time"), E = get("E_tot"), Ek = get("E_kin"), Ei = get("E_int"),
+             Ep = get("E_pot"), px = get("p_x"), py = get("p_y"), pz = get("p_z"), Lx = get("L_x"),
+             Ly = get("L_y"), Lz = get("L_z");
+  const std::size_t n = time.size();
+  double e_scale = 0, l_max = 0, p_scale = 0;
+  const bool has_pscale = t.column("p_scale").has_value();
+  const auto ps = has_pscale ? t.values("p_scale") : std::vector<double>(n, 0.0);
+  for (std::size_t r = 0; r < n; ++r) {
+    e_scale = std::max({e_scale, std::abs(Ek[r]), std::abs(Ei[r]), std::abs(Ep[r])});
+    l_max = std::max(l_max, norm3(Lx[r], Ly[r], Lz[r]));
+    p_scale = std::max(p_scale, ps[r]);
+  }
+  ConservationHistory h;
+  h.time = time;
+  h.dt = t.column("dt") ? t.values("dt") : std::vector<double>(n, std::nan(""));
+  h.momentum_relative = has_pscale && p_scale > 0;
+  h.angular_relative = l_max > 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    h.energy.push_back(e_scale > 0 ? (E[r] - E[0]) / e_scale : std::nan(""));
+    const double dp = norm3(px[r] - px[0], py[r] - py[0], pz[r] - pz[0]);
+    h.momentum.push_back(h.momentum_relative ? dp / p_scale : dp);
+    const double dl = norm3(Lx[r] - Lx[0], Ly[r] - Ly[0], Lz[r] - Lz[0]);
+    h.angular_momentum.push_back(h.angular_relative ? dl / l_max : dl);
+  }
+  return h;
 }
 
 namespace {

@@ -23,6 +23,15 @@ struct ConservationReport {
 /// `path` is a run folder (its diagnostics.tsv is read) or the table itself.
 ConservationReport conservation_report(const std::string& path);
 
+/// The drifts row by row, for plots: energy (E_tot(t) - E_tot(0)) / E_scale (signed, the
+/// report's scale); momentum |p(t) - p(0)| relative to sum m|v| when the table has p_scale
+/// (else in kg m/s); angular momentum |L(t) - L(0)| relative to max |L| (else absolute); dt.
+struct ConservationHistory {
+  std::vector<double> time, dt, energy, momentum, angular_momentum;
+  bool momentum_relative = false, angular_relative = false;
+};
+ConservationHistory conservation_history(const std::string& path);
+
 std::string format_report_tsv(const ConservationReport& report);
 std::string format_report_json(const ConservationReport& report);
 

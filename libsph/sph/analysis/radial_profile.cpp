@@ -60,7 +60,7 @@ std::string radial_profile_csv(const Particles& p, const ProfileOptions& opt,
   const std::size_t nb = opt.bins;
   const double dr = r_max / static_cast<double>(nb);
   const auto materials = materials_present(p);
-  std::vector<double> mass(nb, 0), mP(nb, 0), mT(nb, 0), mu(nb, 0);
+  std::vector<double> mass(nb, 0), mP(nb, 0), mT(nb, 0), mu(nb, 0), mrho(nb, 0);
   std::vector<std::map<std::int64_t, double>> mat(nb);
   for (std::size_t i = 0; i < n; ++i) {
     if (r[i] >= r_max) continue;
@@ -69,6 +69,7 @@ std::string radial_profile_csv(const Particles& p, const ProfileOptions& opt,
     if (p.has(Field::pressure)) mP[b] += m[i] * p.real(Field::pressure)[i];
     if (p.has(Field::temperature)) mT[b] += m[i] * p.real(Field::temperature)[i];
     if (p.has(Field::internal_energy)) mu[b] += m[i] * p.real(Field::internal_energy)[i];
+    if (p.has(Field::density)) mrho[b] += m[i] * p.real(Field::density)[i];
     if (p.has(Field::material_id)) mat[b][p.integer(Field::material_id)[i]] += m[i];
   }
   auto num = [](double v) {
@@ -79,7 +80,7 @@ std::string radial_profile_csv(const Particles& p, const ProfileOptions& opt,
   };
   std::string s = "r,m_enc,rho,P,T,u,material_id";
   for (auto id : materials) s += ",frac_" + std::to_string(id);
-  s += "\n";
+  s += ",rho_sph\n";
   double enc = 0;
   const double nan = std::nan("");
   for (std::size_t b = 0; b < nb; ++b) {
@@ -103,7 +104,7 @@ std::string radial_profile_csv(const Particles& p, const ProfileOptions& opt,
       auto it = mat[b].find(id);
       s += "," + num(has ? (it == mat[b].end() ? 0.0 : it->second / mass[b]) : nan);
     }
-    s += "\n";
+    s += "," + num(has && p.has(Field::density) ? mrho[b] / mass[b] : nan) + "\n";
   }
   return s;
 }

@@ -20,29 +20,30 @@ namespace sph::render {
 
 namespace {
 
-/// A run of text at one size: the body text or a superscript.
+/// A run of text at one size: the body text, a superscript (+1) or a subscript (-1).
 struct Segment {
   std::string text;
-  bool superscript = false;
+  int shift = 0;
+  bool small() const { return shift != 0; }
 };
 
 std::vector<Segment> parse_markup(std::string_view s) {
   std::vector<Segment> out;
   std::string plain;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '^' && i + 1 < s.size() && s[i + 1] == '{') {
+    if ((s[i] == '^' || s[i] == '_') && i + 1 < s.size() && s[i + 1] == '{') {
       const auto close = s.find('}', i + 2);
       if (close != std::string_view::npos) {
-        if (!plain.empty()) out.push_back({plain, false});
+        if (!plain.empty()) out.push_back({plain, 0});
         plain.clear();
-        out.push_back({std::string(s.substr(i + 2, close - i - 2)), true});
+        out.push_back({std::string(s.substr(i + 2, close - i - 2)), s[i] == '^' ? 1 : -1});
         i = close;
         continue;
       }
     }
     plain += s[i];
   }
-  if (!plain.empty()) out.push_back({plain, false});
+  if (!plain.empty()) out.push_back({plain, 0});
   return out;
 }
 
@@ -94,7 +95,7 @@ int run_width(const Segment& s, int size) {
   if (s.text.empty()) return 0;
   vtkNew<vtkTextProperty> property;
   property->SetFontFamilyToArial();
-  property->SetFontSize(s.superscript ? superscript_size(size) : size);
+  property->SetFontSize(s.small() ? superscript_size(size) : size);
   int bbox[4] = {0, 0, 0, 0};
   vtkFreeTypeTools::GetInstance()->GetBoundingBox(property, vtkStdString(s.text), 72, bbox);
   return bbox[1] - bbox[0] + 1;
@@ -161,10 +162,13 @@ int Canvas::text(int x, int y, std::string_view text, int size, Rgb c, Anchor an
   if (anchor == Anchor::right) x -= total;
   int pen = x;
   for (const auto& s : parse_markup(text)) {
-    const int run_size = s.superscript ? superscript_size(size) : size;
+    const int run_size = s.small() ? superscript_size(size) : size;
     const auto g = render_run(s.text, run_size);
-    // A superscript's baseline sits 0.45 of the body size above the body's.
-    const int baseline = s.superscript ? y - static_cast<int>(std::lround(0.45 * size)) : y;
+    // A superscript's baseline sits 0.45 of the body size above the body's, a subscript's 0.2
+    // below.
+    const int baseline = s.shift > 0   ? y - static_cast<int>(std::lround(0.45 * size))
+                         : s.shift < 0 ? y + static_cast<int>(std::lround(0.2 * size))
+                                       : y;
     for (int row = 0; row < g.height; ++row)
       for (int col = 0; col < g.width; ++col) {
         const auto a = g.alpha[static_cast<std::size_t>(row) * static_cast<std::size_t>(g.width) +

@@ -3,7 +3,8 @@
 // text through VTK's FreeType renderer (vtkFreeTypeTools draws into an image and needs no
 // OpenGL or X server; Debian's VTK 9.1 renders scenes only through X11/GLX). Coordinates are
 // pixels from the top-left corner, x right, y down. Text takes "^{...}" for superscripts
-// ("kg m^{-3}", "10^{20}"); the built-in font has Latin characters only.
+// ("kg m^{-3}", "10^{20}") and "_{...}" for subscripts ("E_{tot}"); the built-in font has
+// Latin characters only.
 #include <string>
 #include <string_view>
 #include <vector>
