@@ -141,6 +141,53 @@ TEST(SphRender, ProjectedMassEqualsParticleMass) {
   EXPECT_NEAR(projected / sum(c.m), 1.0, 1e-6);
 }
 
+TEST(SphRender, PixelWeightsAreThePixelIntegralsOfTheKernel) {
+  // One particle: each pixel's share against the projected kernel integrated over that pixel
+  // by a 400 x 400 midpoint rule written here (error ~1e-5). The renderer's sub-cells are an
+  // eighth of the radius or smaller: 1% of the particle's mass is the tolerance (measured
+  // worst 0.3% at 2.3 px, 2e-4 at 7 px).
+  // Centred on a pixel corner, symmetry gives each of the four pixels a quarter exactly.
+  const ProjectedKernel kernel(KernelType::wendland_c2);
+  for (const double radius_px : {0.5, 2.3, 7.0}) {
+    for (const double offset : {0.0, 0.37}) {
+      Cloud c;
+      View v;
+      v.width = 32;  // 1 m pixels
+      v.pixels_x = v.pixels_y = 32;
+      c.add(offset, 0.5 * offset, 0.0, 1.0, radius_px / kernel.gamma());
+      const auto maps = sph::render::project(c.view(), v, kernel);
+      double worst = 0, total = 0;
+      for (int j = 0; j < 32; ++j)
+        for (int i = 0; i < 32; ++i) {
+          double ref = 0;
+          if (std::hypot(i + 0.5 - 16 - offset, j + 0.5 - 16 - 0.5 * offset) > radius_px + 1) {
+            worst = std::max(worst, std::abs(maps.mass[static_cast<std::size_t>(j * 32 + i)]));
+            continue;  // beyond the kernel: the renderer must leave it empty
+          }
+          const int n = 400;
+          for (int b = 0; b < n; ++b)
+            for (int a = 0; a < n; ++a) {
+              const double u = i - 16 + (a + 0.5) / n - offset,
+                           w = j - 16 + (b + 0.5) / n - 0.5 * offset;
+              ref +=
+                  kernel.column(std::hypot(u, w) / radius_px) / (radius_px * radius_px) / (n * n);
+            }
+          total += ref;
+          worst = std::max(worst, std::abs(maps.mass[static_cast<std::size_t>(j * 32 + i)] - ref));
+        }
+      EXPECT_NEAR(total, 1.0, 1e-3) << "reference quadrature";
+      EXPECT_LT(worst, 0.01) << "radius " << radius_px << " px, offset " << offset;
+      if (offset == 0.0) {
+        for (const int k : {15 * 32 + 15, 15 * 32 + 16, 16 * 32 + 15, 16 * 32 + 16})
+          EXPECT_NEAR(maps.mass[static_cast<std::size_t>(k)],
+                      radius_px < 1 ? 0.25 : maps.mass[15 * 32 + 15], 1e-12);
+      }
+      std::printf("radius %.1f px offset %.2f: worst pixel weight error %.2e\n", radius_px, offset,
+                  worst);
+    }
+  }
+}
+
 TEST(SphRender, CrossSectionMatchesDirectSum) {
   // A cross-section's pixel is the pixel average of sum m W; with pixels of h/8 it equals the
   // direct sum at the pixel centre to O((pixel/h)^2) ~ 1e-2 of the local curvature term, well

@@ -9,7 +9,8 @@ namespace sph::render {
 namespace {
 
 constexpr int strip_rows = 8;
-constexpr int max_subcells = 64;  // per pixel side: radius below 4/64 px -> whole into a pixel
+constexpr double cells_per_radius = 8;  // sub-cells no larger than an eighth of the radius
+constexpr int max_subcells = 128;  // per pixel side: radius below 8/128 px -> whole into a pixel
 
 double dot(const Vec3& a, double x, double y, double z) {
   return a[0] * x + a[1] * y + a[2] * z;
@@ -53,8 +54,9 @@ Footprint footprint(const MapParticles& p, std::size_t i, const View& view,
   if (f.pu + f.radius < 0 || f.pv + f.radius < 0 || f.pu - f.radius > view.pixels_x ||
       f.pv - f.radius > view.pixels_y)
     return f;
-  f.n =
-      f.radius * max_subcells < 4.0 ? 0 : std::max(1, static_cast<int>(std::ceil(4.0 / f.radius)));
+  f.n = f.radius * max_subcells < cells_per_radius
+            ? 0
+            : std::max(1, static_cast<int>(std::ceil(cells_per_radius / f.radius)));
   f.valid = true;
   return f;
 }
@@ -161,7 +163,7 @@ PixelMaps render(const MapParticles& p, const View& view, const ProjectedKernel&
         if (with_field) maps.field[k] += f_weight * w;
         if (Slice) maps.volume[k] += volume * w;
       };
-      if (f.n == 0) {  // below 1/64 pixel: whole into its centre's pixel
+      if (f.n == 0) {  // below 1/16 pixel: whole into its centre's pixel
         deposit(static_cast<long>(std::floor(f.pu)), static_cast<long>(std::floor(f.pv)), f.total);
         continue;
       }

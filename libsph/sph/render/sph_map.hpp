@@ -10,10 +10,10 @@
 //   cross-section through a plane at distance z_i from particle i:
 //                rho(pixel) = sum_i m_i <W_i>_pixel and sum_i (m_i/rho_i) f_i <W_i> (the SPH
 //                interpolant of f), with sum_i (m_i/rho_i) <W_i> for its normalised form.
-// <.>_pixel is the pixel average, by the midpoint rule on sub-cells no larger than a quarter
+// <.>_pixel is the pixel average, by the midpoint rule on sub-cells no larger than an eighth
 // of the particle's radius in the plane, then scaled so that the particle's pixel weights sum
 // to the exact integral over the plane (1 for the projection, plane_total(z_i/H)/H for the
-// cross-section: projected_kernel.hpp). A particle of radius below 1/64 pixel goes whole into
+// cross-section: projected_kernel.hpp). A particle of radius below 1/16 pixel goes whole into
 // the pixel of its centre.
 //
 // Reproducible: each pixel sums its particles in index order, whatever the thread count (the
