@@ -61,7 +61,7 @@ TEST(ProjectedKernel, TablesIntegrateToOne) {
   // The projected kernel over the plane and the cross-sections' totals over z each hold the
   // whole kernel: 2 pi Int column(q) q dq = 1 and Int plane_total(|z|/H) dz / H = 1. Midpoint
   // sums of 20000 intervals of the tabulated (piecewise linear) functions: 1e-6 is the
-  // tables' own accuracy (2049 nodes) plus the quadrature's.
+  // tables' own accuracy (8193 nodes; 2049 in q^2 left 6e-6) plus the quadrature's.
   for (const auto type : sph::kernels::all_kernel_types) {
     const ProjectedKernel k(type);
     double column = 0, plane = 0;

@@ -14,7 +14,7 @@
 namespace sph::render {
 
 namespace {
-constexpr std::size_t nodes = 2049;
+constexpr std::size_t nodes = 8193;
 
 double integrate(const std::function<double(double)>& f, double a, double b) {
   if (!(b > a)) return 0.0;
@@ -45,12 +45,13 @@ ProjectedKernel::ProjectedKernel(kernels::KernelType type)
     using K = decltype(kernel);
     const auto f = [](double q) { return K::norm * K::f(q); };
     for (std::size_t k = 0; k < nodes; ++k) {
-      const double q = static_cast<double>(k) / static_cast<double>(nodes - 1);
-      value_[k] = f(q);
-      const double half_chord = std::sqrt(std::max(0.0, 1.0 - q * q));
+      // The node: q for plane_total, q^2 for value and column.
+      const double q = static_cast<double>(k) / static_cast<double>(nodes - 1), q2 = q;
+      value_[k] = f(std::sqrt(q2));
+      const double half_chord = std::sqrt(std::max(0.0, 1.0 - q2));
       // Int_{-c}^{c} f(sqrt(q^2 + s^2)) ds, twice the half.
       column_[k] =
-          2.0 * integrate([&](double s) { return f(std::sqrt(q * q + s * s)); }, 0.0, half_chord);
+          2.0 * integrate([&](double s) { return f(std::sqrt(q2 + s * s)); }, 0.0, half_chord);
       plane_total_[k] =
           2.0 * std::numbers::pi * integrate([&](double t) { return f(t) * t; }, q, 1.0);
     }

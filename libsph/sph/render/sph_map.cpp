@@ -64,9 +64,9 @@ Footprint footprint(const MapParticles& p, std::size_t i, const View& view,
 template <bool Slice>
 double weight(const Footprint& f, const ProjectedKernel& kernel, double s2) {
   if constexpr (Slice) {
-    return kernel.value(std::sqrt(s2 + f.qz2));
+    return kernel.value_sq(s2 + f.qz2);
   } else {
-    return kernel.column(std::sqrt(s2));
+    return kernel.column_sq(s2);
   }
 }
 
@@ -81,7 +81,7 @@ template <bool Slice, class Out>
 double sweep(const Footprint& f, const ProjectedKernel& kernel, long row_lo, long row_hi,
              Out&& out) {
   const long n = f.n;
-  const double dn = f.n, inv_n = 1.0 / dn;
+  const double dn = f.n, inv_n = 1.0 / dn, inv_H2 = 1.0 / f.H2_px;
   const long ka = static_cast<long>(std::floor((f.pu - f.radius) * dn));
   const long kb = static_cast<long>(std::floor((f.pu + f.radius) * dn));
   const long la = std::max(static_cast<long>(std::floor((f.pv - f.radius) * dn)), row_lo * n);
@@ -94,9 +94,10 @@ double sweep(const Footprint& f, const ProjectedKernel& kernel, long row_lo, lon
       double w = 0;
       for (long l = l0; l <= l1; ++l) {
         const double dv = (static_cast<double>(l) + 0.5) * inv_n - f.pv;
+        const double dv2 = dv * dv * inv_H2;
         for (long k = k0; k <= k1; ++k) {
           const double du = (static_cast<double>(k) + 0.5) * inv_n - f.pu;
-          const double s2 = (du * du + dv * dv) / f.H2_px;
+          const double s2 = du * du * inv_H2 + dv2;
           if (s2 < 1.0) w += weight<Slice>(f, kernel, s2);
         }
       }
