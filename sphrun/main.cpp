@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   std::string scene_path, ic, out, resume;
   std::vector<std::string> overrides;
   int threads = 0;
-  bool quiet = false;
+  bool quiet = false, overwrite = false;
   app.add_option("scene", scene_path, "Scene file (TOML)")->required();
   app.add_option("--ic", ic,
                  "Initial conditions (HDF5, SWIFT layout; - for standard input); "
@@ -32,12 +32,16 @@ int main(int argc, char** argv) {
       ->check(sph::app::thread_count());
   app.add_option("--resume", resume, "Resume the run in DIR from its last checkpoint");
   app.add_flag("--quiet", quiet, "No progress or summary on standard error");
+  app.add_flag("--overwrite", overwrite,
+               "Remove another run's files (snapshots, diagnostics.tsv, checkpoint.h5) from the "
+               "output folder first; without it such a folder is refused");
   return sph::app::run(app, argc, argv, [&] {
     if (threads > 0) omp_set_num_threads(threads);
     sph::scene::Scene scene = sph::scene::load_scene(scene_path, overrides);
     if (!out.empty()) scene.run.output_dir = out;
     sph::integrator::RunOptions options;
     options.progress = !quiet;
+    options.overwrite = overwrite;
     const auto effects = scene.effects();
     if (!quiet) {
       std::string list;

@@ -76,7 +76,7 @@ contact=$(sed -n 's/.*contact after \([0-9.e+-]*\) s.*/\1/p' "$OUT/impact.log" |
 t_end=$(awk -v c="$contact" -v t="$T_AFTER" 'BEGIN { printf "%.6g", c + t }')
 echo "comet-on-ice: bodies and impact set-up in $((SECONDS - start)) s; contact at $contact s," \
   "run to $t_end s" >&2
-"$SPHRUN" "$here/scene.toml" --ic "$OUT/ic.h5" --out "$OUT/run" --set "run.t_end=$t_end"
+"$SPHRUN" "$here/scene.toml" --ic "$OUT/ic.h5" --out "$OUT/run" --overwrite --set "run.t_end=$t_end"
 last=$(ls "$OUT"/run/snapshot_*.h5 | sort | tail -n 1)
 "$PYTHON" "$here/peak_pressure.py" "$OUT/run" "$OUT/ic.h5" "$THRESHOLDS" "$OUT/peak_pressure.png" |
   tee "$OUT/thresholds.tsv"

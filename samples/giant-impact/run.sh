@@ -63,7 +63,7 @@ echo "giant-impact: bodies and impact set-up in $((SECONDS - start)) s" >&2
 if keep "$OUT/run/checkpoint.h5"; then
   "$SPHRUN" "$here/scene.toml" --resume "$OUT/run" --set "run.t_end=$T_END"
 else
-  "$SPHRUN" "$here/scene.toml" --ic "$OUT/ic.h5" --out "$OUT/run" --set "run.t_end=$T_END"
+  "$SPHRUN" "$here/scene.toml" --ic "$OUT/ic.h5" --out "$OUT/run" --overwrite --set "run.t_end=$T_END"
 fi
 last=$(ls "$OUT"/run/snapshot_*.h5 | sort | tail -n 1)
 "$ANALYZE" remnants "$last" | tee "$OUT/remnants.tsv"

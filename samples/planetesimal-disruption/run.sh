@@ -44,7 +44,7 @@ M_t=$(mass_of "$OUT/target.log")
 m_p=$(mass_of "$OUT/projectile.log")
 "$ICGEN" impact --target "$OUT/target.h5" --impactor "$OUT/projectile.h5" --speed "$SPEED_KMS" \
   --speed-unit kms --angle "$ANGLE" --separation 1.5 -o - |
-  "$SPHRUN" "$here/scene.toml" --ic - --out "$OUT/run" --set "run.t_end=$T_END"
+  "$SPHRUN" "$here/scene.toml" --ic - --out "$OUT/run" --overwrite --set "run.t_end=$T_END"
 last=$(ls "$OUT"/run/snapshot_*.h5 | sort | tail -n 1)
 "$ANALYZE" remnants "$last" | tee "$OUT/remnants.tsv"
 QD=$("$here/benz_asphaug.sh" 50)

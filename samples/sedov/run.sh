@@ -10,6 +10,6 @@ PARTICLES=${PARTICLES:-4096}
 OUT=${OUT:-$PWD/sedov_out}
 mkdir -p "$OUT"
 "$ICGEN" sedov --particles "$PARTICLES" -o "$OUT/ic.h5"
-"$SPHRUN" "$here/scene.toml" --ic "$OUT/ic.h5" --out "$OUT" --quiet
+"$SPHRUN" "$here/scene.toml" --ic "$OUT/ic.h5" --out "$OUT" --overwrite --quiet
 /usr/bin/python3 "$here/plot.py" "$OUT" "$OUT/sedov.png"
 echo "sedov: plot in $OUT/sedov.png"

@@ -12,6 +12,6 @@ GAMMA=${GAMMA:-1.4}
 OUT=${OUT:-$PWD/sod_out}
 mkdir -p "$OUT"
 "$ICGEN" sod --dimension 1 --particles "$PARTICLES" --gamma "$GAMMA" -o "$OUT/ic.h5"
-"$SPHRUN" "$here/scene.toml" --ic "$OUT/ic.h5" --out "$OUT" --set "materials.0.gamma=$GAMMA" --quiet
+"$SPHRUN" "$here/scene.toml" --ic "$OUT/ic.h5" --out "$OUT" --overwrite --set "materials.0.gamma=$GAMMA" --quiet
 /usr/bin/python3 "$here/plot.py" "$OUT" "$GAMMA" "$OUT/sod.png"
 echo "sod: plot in $OUT/sod.png"

@@ -214,6 +214,7 @@ long run_body_scene(scene::Scene sc, const Particles& body, const Profile& profi
   ro.program = program;
   ro.on_output = on_output;
   ro.write_files = !work_dir.empty();
+  ro.overwrite = true;  // the work folder is icgen's own
   if (ro.write_files) {
     fs::create_directories(work_dir);
     sc.run.output_dir = work_dir;

@@ -25,6 +25,7 @@
 #include "sph/integrator/step_recipe.hpp"
 #include "sph/integrator/time_bins.hpp"
 #include "sph/integrator/time_step.hpp"
+#include "sph/io/run_folder.hpp"
 #include "sph/kernels/kernel_type.hpp"
 #include "sph/physics/hydro/prediction.hpp"
 
@@ -99,7 +100,14 @@ class Simulation {
     const auto start = clock_type::now();
     // In memory (RunOptions::write_files off) a run writes no file: no folder, no table.
     const bool files = !in_memory();
-    if (files) fs::create_directories(scene_.run.output_dir);
+    // The folder is this run's alone: locked while it writes, and a new run neither mixes with
+    // nor silently replaces another run's files (issue 25, item 3).
+    std::optional<io::RunFolderLock> lock;
+    if (files) {
+      fs::create_directories(scene_.run.output_dir);
+      lock.emplace(scene_.run.output_dir);
+      if (!resumed_) io::prepare_new_run_folder(scene_.run.output_dir, options_.overwrite);
+    }
     std::optional<DiagnosticsTable> table;
     if (files) table.emplace(scene_.run.output_dir + "/diagnostics.tsv", resumed_ ? step_ : -1);
     const double t_end = scene_.run.t_end;

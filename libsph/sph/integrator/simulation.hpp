@@ -11,9 +11,9 @@
 // global step from the CFL, acceleration, energy-change and gravity criteria. The step is
 // global now; the criteria are per particle so that power-of-two time-step bins can follow.
 #include <array>
-#include <vector>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "sph/integrator/time_step.hpp"
 #include "sph/io/snapshot.hpp"
@@ -30,6 +30,9 @@ struct RunOptions {
   std::function<void(const io::Snapshot&)> on_output;
   /// false: in memory, no file at all (no folder, snapshots, diagnostics.tsv, checkpoints).
   bool write_files = true;
+  /// A new run into a folder that holds another run's files removes them first (sphrun
+  /// --overwrite); without it such a folder is refused (io/run_folder.hpp).
+  bool overwrite = false;
 };
 
 struct RunSummary {

@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# sphrun's output folder is one run's (issue 25, item 3): a new run refuses a folder that holds
+# another run's files unless --overwrite, which removes them first (so no old later snapshot
+# survives to be shown as part of the new run) and leaves other files alone; a folder another
+# run is writing (its lock held) is refused, also for --resume; a lock file left by a killed
+# run does not block the next one.
+set -euo pipefail
+: "${ICGEN:?}" "${SPHRUN:?}" "${PYTHON:?}"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+expect_error() {  # expect_error TEXT COMMAND...
+  local text=$1; shift
+  set +e; "$@" > /dev/null 2> err.txt; local rc=$?; set -e
+  [ "$rc" -eq 1 ] || fail "$* exited $rc, expected 1: $(cat err.txt)"
+  grep -q -- "$text" err.txt || fail "$*: message lacks '$text': $(cat err.txt)"
+}
+
+"$ICGEN" sod --dimension 1 --particles 200 -o ic.h5 2> /dev/null
+cat > scene.toml <<'TOML'
+[run]
+t_end = 0.02
+snapshot_every = 0.005
+dimension = 1
+checkpoint_every = 0.01
+[box]
+periodic = [2.0, 0, 0]
+[hydro]
+kernel = "cubic_spline"
+eta = 1.2348
+[artificial_viscosity]
+[materials.0]
+gamma = 1.4
+TOML
+
+"$SPHRUN" scene.toml --ic ic.h5 --out run --quiet
+[ -f run/snapshot_0004.h5 ] || fail "first run lacks snapshot_0004.h5"
+[ ! -e run/.sphrun.lock ] || fail "the lock file outlived the run"
+echo "my notes" > run/notes.txt
+
+# The same folder again: refused, nothing touched.
+before=$(ls run | sort | md5sum)
+expect_error "run: holds another run's files (checkpoint.h5, diagnostics.tsv, snapshot_0000.h5, ... (7 files)): choose another folder, resume it with --resume, or give --overwrite" \
+  "$SPHRUN" scene.toml --ic ic.h5 --out run --quiet
+[ "$(ls run | sort | md5sum)" = "$before" ] || fail "a refused run changed the folder"
+
+# --overwrite: a shorter run leaves none of the old later snapshots, keeps the notes.
+"$SPHRUN" scene.toml --ic ic.h5 --out run --overwrite --set run.t_end=0.005 --quiet
+[ -f run/snapshot_0001.h5 ] || fail "overwriting run wrote no snapshot_0001.h5"
+[ ! -e run/snapshot_0002.h5 ] && [ ! -e run/snapshot_0004.h5 ] || fail "old snapshots survived --overwrite"
+[ "$(cat run/notes.txt)" = "my notes" ] || fail "--overwrite removed a file that is not the run's"
+
+# A folder whose lock another process holds (a Python flock stands in for a running sphrun):
+# refused for a new run and for --resume.
+"$SPHRUN" scene.toml --ic ic.h5 --out run2 --quiet
+"$PYTHON" -c "
+import fcntl, sys, time
+f = open('run2/.sphrun.lock', 'a'); fcntl.flock(f, fcntl.LOCK_EX)
+open('held', 'w').close(); time.sleep(30)" &
+holder=$!
+for _ in $(seq 100); do [ -e held ] && break; sleep 0.1; done
+[ -e held ] || fail "the stand-in holder did not take the lock"
+expect_error "run2: another run is writing this folder" "$SPHRUN" scene.toml --ic ic.h5 --out run2 --overwrite --quiet
+expect_error "run2: another run is writing this folder" "$SPHRUN" scene.toml --resume run2 --set run.t_end=0.03 --quiet
+kill "$holder" 2> /dev/null || true
+wait "$holder" 2> /dev/null || true
+[ -f run2/snapshot_0004.h5 ] || fail "a refused --overwrite removed the locked run's files"
+
+# A lock file left behind (a killed run) is not a lock.
+echo 12345 > run2/.sphrun.lock
+"$SPHRUN" scene.toml --resume run2 --set run.t_end=0.03 --quiet || fail "a stale lock file blocked --resume"
+[ -f run2/snapshot_0005.h5 ] || fail "the resumed run did not go on"
+echo "run_folder: ok"
