@@ -30,14 +30,23 @@ int main(int argc, char** argv) {
   app.add_option("--set", overrides, "Override a scene entry: section.key=value (repeatable)");
   app.add_option("--threads", threads, "OpenMP threads (default: all cores)")
       ->check(sph::app::thread_count());
-  app.add_option("--resume", resume, "Resume the run in DIR from its last checkpoint");
+  app.add_option("--resume", resume,
+                 "Resume the run in DIR from its last checkpoint, with the settings it ran with "
+                 "(--set overrides them; a later run.t_end extends a finished run)");
   app.add_flag("--quiet", quiet, "No progress or summary on standard error");
   app.add_flag("--overwrite", overwrite,
                "Remove another run's files (snapshots, diagnostics.tsv, checkpoint.h5) from the "
                "output folder first; without it such a folder is refused");
   return sph::app::run(app, argc, argv, [&] {
     if (threads > 0) omp_set_num_threads(threads);
-    sph::scene::Scene scene = sph::scene::load_scene(scene_path, overrides);
+    // A resume continues the settings the run ran with, as its checkpoint records them (its
+    // scene's entries and --set values), under this command's --set (issue 25, item 6).
+    std::vector<std::string> all_overrides;
+    if (!resume.empty())
+      all_overrides =
+          sph::scene::recorded_overrides(sph::io::read_parameters(resume + "/checkpoint.h5"));
+    all_overrides.insert(all_overrides.end(), overrides.begin(), overrides.end());
+    sph::scene::Scene scene = sph::scene::load_scene(scene_path, all_overrides);
     if (!out.empty()) scene.run.output_dir = out;
     sph::integrator::RunOptions options;
     options.progress = !quiet;
@@ -50,6 +59,13 @@ int main(int argc, char** argv) {
                 << "\n";
     }
     if (!resume.empty()) {
+      // A resume continues DIR's run: its initial conditions and folder are fixed.
+      if (!ic.empty())
+        throw sph::InputError("--ic", "cannot be given with --resume (the run continues from " +
+                                          resume + "/checkpoint.h5)");
+      if (!out.empty())
+        throw sph::InputError(
+            "--out", "cannot be given with --resume (the run continues in " + resume + ")");
       options.resume_dir = resume;
       sph::integrator::resume_scene(scene, options);
       return;

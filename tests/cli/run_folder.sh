@@ -5,34 +5,9 @@
 # run is writing (its lock held) is refused, also for --resume; a lock file left by a killed
 # run does not block the next one.
 set -euo pipefail
-: "${ICGEN:?}" "${SPHRUN:?}" "${PYTHON:?}"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-fail() { echo "FAIL: $*" >&2; exit 1; }
-expect_error() {  # expect_error TEXT COMMAND...
-  local text=$1; shift
-  set +e; "$@" > /dev/null 2> err.txt; local rc=$?; set -e
-  [ "$rc" -eq 1 ] || fail "$* exited $rc, expected 1: $(cat err.txt)"
-  grep -q -- "$text" err.txt || fail "$*: message lacks '$text': $(cat err.txt)"
-}
-
-"$ICGEN" sod --dimension 1 --particles 200 -o ic.h5 2> /dev/null
-cat > scene.toml <<'TOML'
-[run]
-t_end = 0.02
-snapshot_every = 0.005
-dimension = 1
-checkpoint_every = 0.01
-[box]
-periodic = [2.0, 0, 0]
-[hydro]
-kernel = "cubic_spline"
-eta = 1.2348
-[artificial_viscosity]
-[materials.0]
-gamma = 1.4
-TOML
+: "${ICGEN:?}" "${SPHRUN:?}" "${PYTHON:?}" "${SRC_DIR:?}"
+# shellcheck source=../support/sod1d_run.sh
+source "$SRC_DIR/tests/support/sod1d_run.sh"
 
 "$SPHRUN" scene.toml --ic ic.h5 --out run --quiet
 [ -f run/snapshot_0004.h5 ] || fail "first run lacks snapshot_0004.h5"

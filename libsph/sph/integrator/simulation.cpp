@@ -78,6 +78,13 @@ class Simulation {
     step_ = r.step;
     time_ = r.time;
     next_snapshot_time_ = r.next_snapshot_time;
+    // A finished run's checkpoint has no next output (infinity). Extended to a later t_end it
+    // goes on along its snapshot grid from its end, which was an output (issue 25, item 6).
+    if (!std::isfinite(next_snapshot_time_) && time_ < scene_.run.t_end) {
+      const double every = scene_.run.snapshot_every;
+      next_snapshot_time_ =
+          every > 0 ? std::min(time_ + every, scene_.run.t_end) : scene_.run.t_end;
+    }
     snapshot_index_ = r.snapshot_index;
     initial_ = r.initial;
     recipe_.restore_gravity_time_step(r.gravity_time_step);
@@ -575,6 +582,13 @@ RunSummary resume_scene(const scene::Scene& scene, const RunOptions& options) {
   io::Snapshot state = io::read_snapshot(path, ro);
   scene::Scene s = scene;
   s.run.output_dir = options.resume_dir;
+  if (state.header.time >= s.run.t_end * (1 - 1e-14)) {
+    char t[64];
+    std::snprintf(t, sizeof t, "%.9g", s.run.t_end);
+    throw InputError(options.resume_dir, std::string("the run has reached its t_end = ") + t +
+                                             " s: nothing to resume (extend it with --set "
+                                             "run.t_end=LATER)");
+  }
   auto params = state.parameters;
   Simulation sim(s, std::move(state), options);
   sim.restore_run_state(params);

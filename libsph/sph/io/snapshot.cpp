@@ -362,6 +362,28 @@ bool read_field(hid_t group, Field f, Particles& p, std::size_t& n, bool& n_know
   return true;
 }
 
+/// /Parameters as (name, value) pairs in the file's order.
+std::vector<std::pair<std::string, std::string>> read_parameter_group(hid_t file) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (!has_link(file, "Parameters")) return out;
+  Handle params = detail::group_handle(H5Gopen2(file, "Parameters", H5P_DEFAULT));
+  H5O_info_t oinfo;
+  H5Oget_info2(params, &oinfo, H5O_INFO_NUM_ATTRS);
+  for (hsize_t k = 0; k < oinfo.num_attrs; ++k) {
+    Handle attr = detail::attribute_handle(
+        H5Aopen_by_idx(params, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
+    if (!attr.valid())
+      attr = detail::attribute_handle(
+          H5Aopen_by_idx(params, ".", H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
+    if (!attr.valid()) continue;
+    const ssize_t len = H5Aget_name(attr, 0, nullptr);
+    std::string key(static_cast<std::size_t>(len), '\0');
+    H5Aget_name(attr, static_cast<std::size_t>(len) + 1, key.data());
+    out.emplace_back(key, read_string_attribute(attr));
+  }
+  return out;
+}
+
 Snapshot read_contents(hid_t file, const std::string& name, const ReadOptions& options) {
   Snapshot s;
   const FileUnits units = read_units(file, name);
@@ -389,23 +411,7 @@ Snapshot read_contents(hid_t file, const std::string& name, const ReadOptions& o
     std::vector<double> v;
     if (read_double_attribute(rp, "PeriodicBoundariesOn", v)) s.header.periodic = v[0] != 0;
   }
-  if (has_link(file, "Parameters")) {
-    Handle params = detail::group_handle(H5Gopen2(file, "Parameters", H5P_DEFAULT));
-    H5O_info_t oinfo;
-    H5Oget_info2(params, &oinfo, H5O_INFO_NUM_ATTRS);
-    for (hsize_t k = 0; k < oinfo.num_attrs; ++k) {
-      Handle attr = detail::attribute_handle(H5Aopen_by_idx(
-          params, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
-      if (!attr.valid())
-        attr = detail::attribute_handle(
-            H5Aopen_by_idx(params, ".", H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
-      if (!attr.valid()) continue;
-      const ssize_t len = H5Aget_name(attr, 0, nullptr);
-      std::string key(static_cast<std::size_t>(len), '\0');
-      H5Aget_name(attr, static_cast<std::size_t>(len) + 1, key.data());
-      s.parameters.emplace_back(key, read_string_attribute(attr));
-    }
-  }
+  s.parameters = read_parameter_group(file);
   if (!has_link(file, "PartType0"))
     throw InputError(name, "no particle group /PartType0 (not a SWIFT snapshot or IC file?)");
   Handle group = detail::group_handle(H5Gopen2(file, particle_group, H5P_DEFAULT));
@@ -522,8 +528,9 @@ Snapshot snapshot_from_bytes(const std::string& bytes, const std::string& name,
   return read_contents(file, name, options);
 }
 
-Snapshot read_snapshot(const std::string& path, const ReadOptions& options) {
-  if (is_stream(path)) return snapshot_from_bytes(read_standard_input(), "-", options);
+namespace {
+/// Open an existing HDF5 file for reading, or InputError saying what it is instead.
+Handle open_for_reading(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path, "no such file");
   if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a folder, not a file");
@@ -534,7 +541,19 @@ Snapshot read_snapshot(const std::string& path, const ReadOptions& options) {
   }
   Handle file = detail::file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   if (!file.valid()) throw InputError(path, "cannot be opened as HDF5 (truncated or damaged?)");
+  return file;
+}
+}  // namespace
+
+Snapshot read_snapshot(const std::string& path, const ReadOptions& options) {
+  if (is_stream(path)) return snapshot_from_bytes(read_standard_input(), "-", options);
+  Handle file = open_for_reading(path);
   return read_contents(file, path, options);
+}
+
+std::vector<std::pair<std::string, std::string>> read_parameters(const std::string& path) {
+  Handle file = open_for_reading(path);
+  return read_parameter_group(file);
 }
 
 void write_snapshot(const std::string& path, const Snapshot& snapshot,

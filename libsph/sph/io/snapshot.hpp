@@ -50,6 +50,9 @@ struct ReadOptions {
 /// this toolchain does not know are skipped.
 Snapshot read_snapshot(const std::string& path, const ReadOptions& options = {});
 
+/// Only a file's /Parameters (a run's record), without reading its particles.
+std::vector<std::pair<std::string, std::string>> read_parameters(const std::string& path);
+
 /// Write every allocated field that snapshots carry (FieldInfo::written), atomically ("-"
 /// writes standard output). `extra_fields` forces fields not normally written;
 /// `excluded_fields` leaves out fields that would be (e.g. potentials not asked for).

@@ -98,6 +98,14 @@ std::string float_text(double x) {
 std::string to_text(const toml::value& v) {
   if (v.is_string()) return v.as_string().str;
   if (v.is_floating()) return float_text(v.as_floating());
+  if (v.is_array()) {  // element by element: toml11's stream would round floats to 6 digits
+    std::string t = "[";
+    for (const auto& e : v.as_array()) {
+      if (t.size() > 1) t += ", ";
+      t += e.is_string() ? "\"" + e.as_string().str + "\"" : to_text(e);
+    }
+    return t + "]";
+  }
   std::ostringstream s;
   s << v;
   std::string t = s.str();
@@ -294,6 +302,26 @@ void apply_override(toml::value& doc, const std::string& spec) {
 }
 
 }  // namespace
+
+std::vector<std::string> recorded_overrides(
+    const std::vector<std::pair<std::string, std::string>>& parameters) {
+  std::vector<std::string> out;
+  for (const auto& [key, value] : parameters) {
+    const auto colon = key.find(':');
+    if (colon == std::string::npos) continue;
+    const std::string section = key.substr(0, colon), name = key.substr(colon + 1);
+    if (section.rfind("materials.", 0) == 0) {
+      out.push_back(section + "." + name + "=" + value);
+      continue;
+    }
+    if (!schema().count(section) || section == "materials") continue;
+    const auto& keys = schema().at(section);
+    if (std::find(keys.begin(), keys.end(), name) == keys.end()) continue;
+    if (section == "run" && (name == "ic" || name == "output_dir")) continue;
+    out.push_back(section + "." + name + "=" + value);
+  }
+  return out;
+}
 
 std::vector<std::string> Scene::effects() const {
   std::vector<std::string> e;

@@ -104,4 +104,11 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 Scene parse_scene(const std::string& text, const std::string& name, const std::string& directory,
                   const std::vector<std::string>& overrides = {});
 
+/// A run's recorded entries (a snapshot's or checkpoint's /Parameters) as `--set` overrides
+/// "section.key=value", so that a resumed run continues the settings it ran with (issue 25,
+/// item 6). Entries that are not scene keys (run:scene_file, run:effects, checkpoint:*) and
+/// those a resume does not take (run:ic, run:output_dir) are left out.
+std::vector<std::string> recorded_overrides(
+    const std::vector<std::pair<std::string, std::string>>& parameters);
+
 }  // namespace sph::scene
