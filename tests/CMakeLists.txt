@@ -40,6 +40,7 @@ file(GLOB cli_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${cli_scripts})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script})
-  set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 300
+  # Exit 77: the script skipped itself, saying why (e.g. root-only full-disk checks).
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77
     ENVIRONMENT "ICGEN=$<TARGET_FILE:icgen>;SPHRUN=$<TARGET_FILE:sphrun>;ANALYZE=$<TARGET_FILE:analyze>;PYTHON=${SPH_SYSTEM_PYTHON};SRC_DIR=${PROJECT_SOURCE_DIR};${SPH_TEST_OMP}")
 endforeach()

@@ -8,8 +8,8 @@
 #include <vtkTypeInt64Array.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include "sph/analysis/vtk_xml_output.hpp"
 #include "sph/core/error.hpp"
-#include "sph/io/atomic_file.hpp"
 
 namespace sph::analysis {
 
@@ -38,15 +38,12 @@ void write_surface_vtp(const std::string& path, const std::vector<ShapeSurface>&
   mesh->GetCellData()->AddArray(remnant);
   mesh->GetCellData()->SetActiveScalars("RemnantID");
 
-  io::AtomicOutput out(path);
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetInputData(mesh);
-  writer->SetFileName(out.temporary_path().c_str());
   writer->SetDataModeToBinary();  // base64 inside the XML
   writer->SetCompressorTypeToZLib();
   writer->SetHeaderTypeToUInt64();
-  if (writer->Write() != 1) throw InputError(path, "VTK could not write the file (disk full?)");
-  out.commit();
+  write_vtk_xml(*writer, path);
 }
 
 }  // namespace sph::analysis

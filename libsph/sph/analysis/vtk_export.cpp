@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "sph/analysis/vtk_xml_output.hpp"
 #include "sph/core/error.hpp"
 #include "sph/io/atomic_file.hpp"
 
@@ -120,16 +121,13 @@ void write_vtu(const io::Snapshot& snapshot, const std::string& path) {
   time->SetValue(0, snapshot.header.time);
   grid->GetFieldData()->AddArray(time);
 
-  io::AtomicOutput out(path);
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
   writer->SetInputData(grid);
-  writer->SetFileName(out.temporary_path().c_str());
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();  // raw binary after <AppendedData>
   writer->SetCompressorTypeToZLib();
   writer->SetHeaderTypeToUInt64();  // arrays beyond 4 GiB
-  if (writer->Write() != 1) throw InputError(path, "VTK could not write the file (disk full?)");
-  out.commit();
+  write_vtk_xml(*writer, path);
 }
 
 void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries) {

@@ -12,6 +12,7 @@
 #include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
 #include "sph/io/atomic_file.hpp"
+#include "sph/io/disk_space.hpp"
 #include "sph/io/hdf5_handle.hpp"
 #include "sph/io/streams.hpp"
 
@@ -556,6 +557,23 @@ std::vector<std::pair<std::string, std::string>> read_parameters(const std::stri
   return read_parameter_group(file);
 }
 
+namespace {
+/// The datasets' bytes plus HDF5's metadata and the SWIFT-name links: an upper estimate of
+/// the file (measured overhead below 40 kB plus 0.1%; 1 MB and 2% are the margin).
+std::uint64_t estimated_file_bytes(const Particles& p, const std::vector<Field>& extra,
+                                   const std::vector<Field>& excluded) {
+  std::uint64_t bytes = 0;
+  for (Field f : p.fields()) {
+    const bool listed_extra = std::find(extra.begin(), extra.end(), f) != extra.end();
+    const bool listed_excluded = std::find(excluded.begin(), excluded.end(), f) != excluded.end();
+    if ((info(f).written || listed_extra) && !listed_excluded)
+      bytes += static_cast<std::uint64_t>(p.size()) * 8u *
+               static_cast<std::uint64_t>(component_count(info(f).kind));
+  }
+  return bytes + bytes / 50 + 1'000'000;
+}
+}  // namespace
+
 void write_snapshot(const std::string& path, const Snapshot& snapshot,
                     const std::vector<Field>& extra, const std::vector<Field>& excluded) {
   if (is_stream(path)) {
@@ -563,12 +581,21 @@ void write_snapshot(const std::string& path, const Snapshot& snapshot,
     return;
   }
   AtomicOutput out(path);
+  // The file's size is known before it is written: a disk that cannot hold it is said so now
+  // (HDF5 reports a full disk as a failed dataset write, then crashes at exit; issue 25).
+  require_space(out.temporary_path(), estimated_file_bytes(snapshot.particles, extra, excluded),
+                path);
   {
     Handle file = detail::file_handle(
         H5Fcreate(out.temporary_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
     if (!file.valid()) throw InputError(path, "cannot create the HDF5 file");
-    write_contents(file, snapshot, extra, excluded);
-    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw InputError(path, "write failed (disk full?)");
+    try {
+      write_contents(file, snapshot, extra, excluded);
+    } catch (const std::runtime_error& e) {
+      throw InputError(path, std::string(e.what()) + " (" + std::strerror(errno) + ")");
+    }
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0)
+      throw InputError(path, std::string("write failed (") + std::strerror(errno) + ")");
   }
   out.commit();
 }
