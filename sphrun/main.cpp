@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   std::string scene_path, ic, out, resume;
   std::vector<std::string> overrides;
   int threads = 0;
-  bool quiet = false, overwrite = false;
+  bool quiet = false, overwrite = false, force = false;
   app.add_option("scene", scene_path, "Scene file (TOML)")->required();
   app.add_option("--ic", ic,
                  "Initial conditions (HDF5, SWIFT layout; - for standard input); "
@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
                  "Resume the run in DIR from its last checkpoint, with the settings it ran with "
                  "(--set overrides them; a later run.t_end extends a finished run)");
   app.add_flag("--quiet", quiet, "No progress or summary on standard error");
+  app.add_flag("--force", force,
+               "Run although it would write more than 10 000 snapshots (a mistyped "
+               "run.snapshot_every, usually)");
   app.add_flag("--overwrite", overwrite,
                "Remove another run's files (snapshots, diagnostics.tsv, checkpoint.h5) from the "
                "output folder first; without it such a folder is refused");
@@ -51,6 +54,7 @@ int main(int argc, char** argv) {
     sph::integrator::RunOptions options;
     options.progress = !quiet;
     options.overwrite = overwrite;
+    options.force = force;
     const auto effects = scene.effects();
     if (!quiet) {
       std::string list;

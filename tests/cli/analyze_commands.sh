@@ -119,5 +119,7 @@ expect_error "novel.h5" "$ANALYZE" remnants novel.h5
 expect_error "Velocities" "$ANALYZE" disk novel.h5
 expect_error "Potentials" "$ANALYZE" profile run/snapshot_0000.h5 --center potential
 expect_error "Temperatures" "$ANALYZE" image run/snapshot_0000.h5 --field Temperatures -o t.png
-[ ! -e e.pvd ] && [ ! -e t.png ] || fail "output left behind after an error"
+# 1e8 shells would write gigabytes of empty rows (issue 25, item 8).
+expect_error "--bins: 100000000 shells for 4000 particles: at most 4000" "$ANALYZE" profile run/snapshot_0000.h5 --bins 100000000 -o t.csv
+[ ! -e e.pvd ] && [ ! -e t.png ] && [ ! -e t.csv ] || fail "output left behind after an error"
 echo "analyze_commands: ok"

@@ -27,7 +27,9 @@ expect_full "full/b.h5: no space left on the device: the file needs about" \
 [ -z "$(ls full)" ] || fail "icgen left $(ls full) behind"
 
 "$ICGEN" body --mass 0.1 --layer iron:0.3 --layer granite --particles 8000 -o body.h5 2> /dev/null
-expect_full "full/run/snapshot_0000.h5: no space left on the device" \
+# The run's outputs as a whole (3, estimated 4, snapshots of ~1 MB) are refused before it starts (a single
+# snapshot that does not fit when it is due, the disk filled meanwhile, is refused as icgen's).
+expect_full "full/run: no space left on the device: the run's about 4 snapshots of .* MB" \
   "$SPHRUN" "$SRC_DIR/samples/giant-impact/scene.toml" --ic body.h5 --out full/run \
   --set run.t_end=100 --set run.snapshot_every=50 --quiet
 [ ! -e full/run/snapshot_0000.h5 ] || fail "sphrun left a partial snapshot"

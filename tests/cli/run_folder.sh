@@ -46,4 +46,11 @@ wait "$holder" 2> /dev/null || true
 echo 12345 > run2/.sphrun.lock
 "$SPHRUN" scene.toml --resume run2 --set run.t_end=0.03 --quiet || fail "a stale lock file blocked --resume"
 [ -f run2/snapshot_0005.h5 ] || fail "the resumed run did not go on"
+# Runaway output (issue 25, item 8): a snapshot_every that would write 2 million files is
+# refused before the run starts, with the estimate, unless --force; nothing is written.
+expect_error "run3: this run would write about 2000002 snapshots of" \
+  "$SPHRUN" scene.toml --ic ic.h5 --out run3 --set run.snapshot_every=1e-8 --quiet
+[ -z "$(ls run3)" ] || fail "a refused run wrote $(ls run3)"
+"$SPHRUN" scene.toml --ic ic.h5 --out run4 --set run.snapshot_every=1e-8 --set run.t_end=2e-7 \
+  --quiet || fail "a short run with dense snapshots (22) was refused"
 echo "run_folder: ok"

@@ -18,13 +18,21 @@ std::string radial_profile_csv(const Particles& p, const ProfileOptions& opt,
   if (opt.bins == 0) throw InputError("--bins", "must be at least 1");
   const std::size_t n = p.size();
   if (n == 0) throw InputError(where, "holds no particles");
+  // More shells than particles leaves most empty, and 1e8 of them would write gigabytes
+  // (issue 25, item 8).
+  if (opt.bins > std::max<std::size_t>(1000, n))
+    throw InputError("--bins", std::to_string(opt.bins) + " shells for " + std::to_string(n) +
+                                   " particles: at most " +
+                                   std::to_string(std::max<std::size_t>(1000, n)) +
+                                   " (the larger of 1000 and the particle count)");
   const auto m = p.real(Field::mass);
   const auto x = p.vec(Field::position);
   std::array<double, 3> c{0, 0, 0};
   if (opt.centre == ProfileCentre::potential) {
     if (!p.has(Field::potential))
-      throw InputError(where, "--center potential needs /PartType0/Potentials, which the "
-                              "snapshot lacks (run with [self_gravity] write_potential = true)");
+      throw InputError(where,
+                       "--center potential needs /PartType0/Potentials, which the "
+                       "snapshot lacks (run with [self_gravity] write_potential = true)");
     const auto phi = p.real(Field::potential);
     const auto k = static_cast<std::size_t>(std::min_element(phi.begin(), phi.end()) - phi.begin());
     c = {x.x[k], x.y[k], x.z[k]};
@@ -47,7 +55,8 @@ std::string radial_profile_csv(const Particles& p, const ProfileOptions& opt,
   } else {
     std::vector<std::size_t> order(n);
     std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return r[a] < r[b]; });
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return r[a] < r[b]; });
     const double total = std::accumulate(m.begin(), m.end(), 0.0);
     double acc = 0;
     for (std::size_t k : order) {

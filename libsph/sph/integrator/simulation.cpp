@@ -25,6 +25,7 @@
 #include "sph/integrator/step_recipe.hpp"
 #include "sph/integrator/time_bins.hpp"
 #include "sph/integrator/time_step.hpp"
+#include "sph/io/disk_space.hpp"
 #include "sph/io/run_folder.hpp"
 #include "sph/kernels/kernel_type.hpp"
 #include "sph/physics/hydro/prediction.hpp"
@@ -114,6 +115,7 @@ class Simulation {
       fs::create_directories(scene_.run.output_dir);
       lock.emplace(scene_.run.output_dir);
       if (!resumed_) io::prepare_new_run_folder(scene_.run.output_dir, options_.overwrite);
+      check_output_volume();
     }
     std::optional<DiagnosticsTable> table;
     if (files) table.emplace(scene_.run.output_dir + "/diagnostics.tsv", resumed_ ? step_ : -1);
@@ -351,6 +353,32 @@ class Simulation {
   // one does not. The measure is the ratio of the gravitational to the pressure/sound-speed
   // scale, G M / (R c^2), with c the mass-weighted mean sound speed: above 1e-2 gravity
   // shapes the flow within a sound-crossing time; below 1e-6 it is negligible there.
+  /// The outputs this run will write, estimated before it starts (issue 25, item 8): beyond
+  /// the disk's free space it cannot finish; beyond 10 000 snapshots it is almost surely a
+  /// mistyped snapshot_every (1e-9 wrote 12 256 files in a minute): refused unless forced.
+  void check_output_volume() const {
+    const double every = scene_.run.snapshot_every, span = scene_.run.t_end - time_;
+    const double count = every > 0 ? std::floor(span / every) + 2 : 2;
+    const auto bytes = static_cast<double>(io::estimated_file_bytes(p_));
+    const double total = count * bytes;
+    char what[200];
+    std::snprintf(what, sizeof what, "about %.0f snapshots of %.3g MB (%.3g GB)", count,
+                  bytes / 1e6, total / 1e9);
+    if (count > 10000 && !options_.force)
+      throw InputError(scene_.run.output_dir,
+                       std::string("this run would write ") + what +
+                           ": [run] snapshot_every = " + seconds_text(every) + " s over " +
+                           seconds_text(span) + " s; raise snapshot_every, or give --force");
+    io::require_space(scene_.run.output_dir, static_cast<std::uint64_t>(std::min(total, 1e18)),
+                      scene_.run.output_dir, std::string("the run's ") + what);
+  }
+
+  static std::string seconds_text(double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", x);
+    return b;
+  }
+
   void warn_about_scales() const {
     if (!scene_.hydro || p_.empty()) return;
     // Above 1 the step is longer than a signal's crossing of the kernel (issue 25, item 9):

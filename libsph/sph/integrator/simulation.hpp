@@ -33,6 +33,9 @@ struct RunOptions {
   /// A new run into a folder that holds another run's files removes them first (sphrun
   /// --overwrite); without it such a folder is refused (io/run_folder.hpp).
   bool overwrite = false;
+  /// Run even when the outputs are estimated beyond the sane bound (sphrun --force):
+  /// more than 10 000 snapshots (issue 25, item 8).
+  bool force = false;
 };
 
 struct RunSummary {

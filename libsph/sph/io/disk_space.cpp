@@ -17,12 +17,13 @@ std::string megabytes(double bytes) {
 }
 }  // namespace
 
-void require_space(const std::string& path, std::uint64_t bytes, const std::string& target) {
+void require_space(const std::string& path, std::uint64_t bytes, const std::string& target,
+                   const std::string& subject) {
   struct statvfs fs {};
   if (::statvfs(path.c_str(), &fs) == 0) {
     const double free_bytes = static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);
     if (static_cast<double>(bytes) > free_bytes)
-      throw InputError(target, "no space left on the device: the file needs about " +
+      throw InputError(target, "no space left on the device: " + subject + " needs about " +
                                    megabytes(static_cast<double>(bytes)) + ", " +
                                    megabytes(free_bytes) + " free");
   }

@@ -16,7 +16,9 @@ namespace sph::io {
 
 /// InputError(target) "no space left on the device: the file needs about X MB, Y MB free" if
 /// the file system of `path` (an existing file or folder) cannot hold `bytes` more.
-void require_space(const std::string& path, std::uint64_t bytes, const std::string& target);
+/// `subject` names what needs the space in the message.
+void require_space(const std::string& path, std::uint64_t bytes, const std::string& target,
+                   const std::string& subject = "the file");
 
 /// InputError(target) if `path` does not end with `tail` (trailing whitespace ignored).
 void require_tail(const std::string& path, std::string_view tail, const std::string& target);

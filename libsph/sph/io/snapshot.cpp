@@ -557,9 +557,6 @@ std::vector<std::pair<std::string, std::string>> read_parameters(const std::stri
   return read_parameter_group(file);
 }
 
-namespace {
-/// The datasets' bytes plus HDF5's metadata and the SWIFT-name links: an upper estimate of
-/// the file (measured overhead below 40 kB plus 0.1%; 1 MB and 2% are the margin).
 std::uint64_t estimated_file_bytes(const Particles& p, const std::vector<Field>& extra,
                                    const std::vector<Field>& excluded) {
   std::uint64_t bytes = 0;
@@ -570,9 +567,8 @@ std::uint64_t estimated_file_bytes(const Particles& p, const std::vector<Field>&
       bytes += static_cast<std::uint64_t>(p.size()) * 8u *
                static_cast<std::uint64_t>(component_count(info(f).kind));
   }
-  return bytes + bytes / 50 + 1'000'000;
+  return bytes + bytes / 50 + 65'536;
 }
-}  // namespace
 
 void write_snapshot(const std::string& path, const Snapshot& snapshot,
                     const std::vector<Field>& extra, const std::vector<Field>& excluded) {

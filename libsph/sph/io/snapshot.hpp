@@ -8,6 +8,7 @@
 // A path of "-" means standard output (write) or standard input (read), through HDF5
 // in-memory file images, so that programs chain in pipelines.
 #include <array>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <utility>
@@ -49,6 +50,11 @@ struct ReadOptions {
 /// the dataset and the bad value on anything that cannot be used. Fields the file holds but
 /// this toolchain does not know are skipped.
 Snapshot read_snapshot(const std::string& path, const ReadOptions& options = {});
+
+/// An upper estimate of the file write_snapshot would write: the datasets' bytes plus HDF5's
+/// metadata (measured 12-22 kB on 200 to 10 000 particles; 64 kB and 2% are the margin).
+std::uint64_t estimated_file_bytes(const Particles& particles, const std::vector<Field>& extra = {},
+                                   const std::vector<Field>& excluded = {});
 
 /// Only a file's /Parameters (a run's record), without reading its particles.
 std::vector<std::pair<std::string, std::string>> read_parameters(const std::string& path);
