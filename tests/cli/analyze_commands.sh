@@ -113,6 +113,13 @@ expect_error "empty.h5" "$ANALYZE" clumps empty.h5
 expect_error "empty.h5" "$ANALYZE" vtk empty.h5 -o e.pvd
 mkdir -p emptyrun
 expect_error "emptyrun" "$ANALYZE" vtk emptyrun -o e.pvd
+# A bad snapshot part-way through an export (issue 25, item 10): the earlier export into the
+# same names stays as it was, and no new file or staging folder is left.
+mkdir -p again && "$ANALYZE" vtk run/snapshot_0000.h5 -o again/x.pvd 2> /dev/null
+before=$(cd again && ls -A | sort && md5sum x.pvd x_0000.vtu)
+echo "not hdf5" > broken.h5
+expect_error "broken.h5: is not an HDF5 file" "$ANALYZE" vtk run broken.h5 -o again/x.pvd
+[ "$(cd again && ls -A | sort && md5sum x.pvd x_0000.vtu)" = "$before" ] || fail "a failed export changed the earlier one"
 expect_error "emptyrun" "$ANALYZE" conservation emptyrun
 expect_error "Velocities" "$ANALYZE" remnants novel.h5
 expect_error "novel.h5" "$ANALYZE" remnants novel.h5

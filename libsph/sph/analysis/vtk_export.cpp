@@ -1,5 +1,6 @@
 #include "sph/analysis/vtk_export.hpp"
 
+#include <unistd.h>
 #include <vtkCellArray.h>
 #include <vtkCellType.h>
 #include <vtkDoubleArray.h>
@@ -142,6 +143,20 @@ void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries) {
   io::write_file_atomically(path, s.str());
 }
 
+namespace {
+/// Write to `path` in the staging folder; errors name the file the user will see, `target`.
+template <class Write>
+void staged(const std::string& path, const std::string& target, Write&& write) {
+  try {
+    write(path);
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    const std::string prefix = e.where() + ": ";
+    throw InputError(target, what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
+  }
+}
+}  // namespace
+
 std::vector<PvdEntry> export_run(const std::vector<std::string>& snapshot_files,
                                  const std::string& pvd_path) {
   namespace fs = std::filesystem;
@@ -149,6 +164,24 @@ std::vector<PvdEntry> export_run(const std::vector<std::string>& snapshot_files,
   const fs::path folder = pvd.has_parent_path() ? pvd.parent_path() : fs::path(".");
   const std::string stem = pvd.stem().string();
   const int digits = snapshot_files.size() > 10000 ? 6 : 4;
+  // Everything is written into a staging folder beside the target first and moved into place
+  // only when every snapshot has been read and written (issue 25, item 10): a bad snapshot or
+  // a full disk part-way leaves the earlier export as it was, not a mix of two.
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    throw InputError(pvd_path, "output folder '" + folder.string() + "' does not exist");
+  const fs::path staging = folder / ("." + stem + ".vtk-staging-" + std::to_string(::getpid()));
+  fs::remove_all(staging, ec);
+  if (!fs::create_directory(staging, ec))
+    throw InputError(pvd_path,
+                     "cannot create the staging folder " + staging.string() + ": " + ec.message());
+  struct Cleanup {
+    fs::path path;
+    ~Cleanup() {
+      std::error_code e;
+      fs::remove_all(path, e);
+    }
+  } cleanup{staging};
   std::vector<PvdEntry> entries;
   io::ReadOptions options;
   options.required = {Field::position};  // export whatever the file holds
@@ -157,10 +190,20 @@ std::vector<PvdEntry> export_run(const std::vector<std::string>& snapshot_files,
     char index[32];
     std::snprintf(index, sizeof index, "%0*zu", digits, k);
     const std::string name = stem + "_" + index + ".vtu";
-    write_vtu(snap, (folder / name).string());
+    staged((staging / name).string(), (folder / name).string(),
+           [&](const std::string& path) { write_vtu(snap, path); });
     entries.push_back({snap.header.time, name});
   }
-  write_pvd(pvd_path, entries);
+  staged((staging / pvd.filename()).string(), pvd_path,
+         [&](const std::string& path) { write_pvd(path, entries); });
+  // Into place: the .vtu files first, the .pvd that lists them last.
+  for (const auto& e : entries) {
+    fs::rename(staging / e.file, folder / e.file, ec);
+    if (ec)
+      throw InputError((folder / e.file).string(), "cannot be moved into place: " + ec.message());
+  }
+  fs::rename(staging / pvd.filename(), pvd, ec);
+  if (ec) throw InputError(pvd_path, "cannot be moved into place: " + ec.message());
   return entries;
 }
 

@@ -25,6 +25,8 @@ struct PvdEntry {
 void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries);
 
 /// `analyze vtk`: each snapshot to `<pvd stem>_NNNN.vtu` beside `pvd_path`, then the .pvd.
+/// All of them are written into a staging folder beside the target and moved into place only
+/// when every one is complete, so a failure part-way leaves an earlier export as it was.
 /// Returns the entries written.
 std::vector<PvdEntry> export_run(const std::vector<std::string>& snapshot_files,
                                  const std::string& pvd_path);
