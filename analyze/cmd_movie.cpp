@@ -3,6 +3,7 @@
 // PNG frames (frame_NNNN.png) in a folder.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -25,6 +26,13 @@ struct Options {
   std::string output;
   int fps = 10;
   analyze::ImageArguments image;
+  /// Pixels of one map (for the memory estimate).
+  long image_pixels() const {
+    const auto x = image.pixels.find('x');
+    const long px = std::atol(image.pixels.substr(0, x).c_str());
+    const long py = x == std::string::npos ? px : std::atol(image.pixels.substr(x + 1).c_str());
+    return px * py;
+  }
 };
 
 bool is_mp4(const std::string& path) {
@@ -91,20 +99,12 @@ sph::app::Subcommand movie_command("analyze", [](CLI::App& parent) {
       if (!options.centre) options.centre = centre;
       if (!options.width) options.width = width;
     }
-    // Render every map, then one colour range over all of them (a sample of each frame's
-    // pixels when no --range is given).
-    std::vector<sph::render::RenderedMap> maps;
-    std::vector<double> sample;
-    for (const auto& path : paths) {
-      maps.push_back(sph::render::render_map(sph::io::read_snapshot(path, read), options, path));
-      const auto& v = maps.back().values;
-      const std::size_t stride = std::max<std::size_t>(1, v.size() / 50000);
-      for (std::size_t k = 0; k < v.size(); k += stride) sample.push_back(v[k]);
-    }
-    const auto scale = sph::render::choose_scale(sample, options);
+    // One colour range over all frames: --range, or a sample of every frame's pixels. The
+    // maps are kept between the two uses while they fit in 1 GB; beyond, each frame is
+    // rendered twice (once for the sample, once for the picture), so memory stays one frame.
     std::unique_ptr<sph::render::Mp4Writer> video;
-    for (std::size_t k = 0; k < maps.size(); ++k) {
-      const auto& m = maps[k];
+    auto write_frame = [&](std::size_t k, const sph::render::RenderedMap& m,
+                           const sph::render::ColourScale& scale) {
       const auto figure =
           sph::render::compose_figure(m.values, m.view.pixels_x, m.view.pixels_y, scale, m.text);
       if (mp4) {
@@ -115,9 +115,34 @@ sph::app::Subcommand movie_command("analyze", [](CLI::App& parent) {
       } else {
         figure.write_png(frame_name(o->output, k));
       }
+    };
+    auto render = [&](std::size_t k) {
+      return sph::render::render_map(sph::io::read_snapshot(paths[k], read), options, paths[k]);
+    };
+    const double pixels = static_cast<double>(o->image_pixels());
+    const bool keep = static_cast<double>(paths.size()) * pixels * 8.0 <= 1e9;
+    if (options.range) {
+      const auto scale = sph::render::choose_scale({}, options);
+      for (std::size_t k = 0; k < paths.size(); ++k) write_frame(k, render(k), scale);
+    } else {
+      std::vector<sph::render::RenderedMap> maps;
+      std::vector<double> sample;
+      for (std::size_t k = 0; k < paths.size(); ++k) {
+        auto m = render(k);
+        const std::size_t stride = std::max<std::size_t>(1, m.values.size() / 50000);
+        for (std::size_t i = 0; i < m.values.size(); i += stride) sample.push_back(m.values[i]);
+        if (keep) maps.push_back(std::move(m));
+      }
+      const auto scale = sph::render::choose_scale(sample, options);
+      for (std::size_t k = 0; k < paths.size(); ++k) {
+        if (keep)
+          write_frame(k, maps[k], scale);
+        else
+          write_frame(k, render(k), scale);
+      }
     }
     if (video) video->finish();
-    std::fprintf(stderr, "analyze movie: %zu frame(s) to %s%s\n", maps.size(), o->output.c_str(),
+    std::fprintf(stderr, "analyze movie: %zu frame(s) to %s%s\n", paths.size(), o->output.c_str(),
                  video ? (" (" + video->encoder() + ")").c_str() : "");
   });
 });
