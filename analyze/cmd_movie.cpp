@@ -3,7 +3,6 @@
 // PNG frames (frame_NNNN.png) in a folder.
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -26,13 +25,6 @@ struct Options {
   std::string output;
   int fps = 10;
   analyze::ImageArguments image;
-  /// Pixels of one map (for the memory estimate).
-  long image_pixels() const {
-    const auto x = image.pixels.find('x');
-    const long px = std::atol(image.pixels.substr(0, x).c_str());
-    const long py = x == std::string::npos ? px : std::atol(image.pixels.substr(x + 1).c_str());
-    return px * py;
-  }
 };
 
 bool is_mp4(const std::string& path) {
@@ -119,7 +111,8 @@ sph::app::Subcommand movie_command("analyze", [](CLI::App& parent) {
     auto render = [&](std::size_t k) {
       return sph::render::render_map(sph::io::read_snapshot(paths[k], read), options, paths[k]);
     };
-    const double pixels = static_cast<double>(o->image_pixels());
+    const double pixels = static_cast<double>(options.pixels_x) *
+                          (options.pixels_y > 0 ? options.pixels_y : options.pixels_x);
     const bool keep = static_cast<double>(paths.size()) * pixels * 8.0 <= 1e9;
     if (options.range) {
       const auto scale = sph::render::choose_scale({}, options);

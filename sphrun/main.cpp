@@ -3,12 +3,12 @@
 #include <omp.h>
 
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <string>
 
 #include "sph/app/program.hpp"
 #include "sph/core/error.hpp"
+#include "sph/core/format.hpp"
 #include "sph/eos/material_ids.hpp"
 #include "sph/integrator/simulation.hpp"
 #include "sph/io/snapshot.hpp"
@@ -98,11 +98,7 @@ int main(int argc, char** argv) {
                                               " but the scene's [run] dimension is " +
                                               std::to_string(scene.run.dimension));
     const double t0 = initial.header.time;
-    auto seconds = [](double x) {
-      char b[32];
-      std::snprintf(b, sizeof b, "%.9g", x);
-      return std::string(b);
-    };
+    auto seconds = [](double x) { return sph::format_number(x, 9); };
     if (!std::isfinite(t0))
       throw sph::InputError(scene.run.ic, "/Header Time is not finite (" + seconds(t0) + ")");
     if (t0 >= scene.run.t_end)

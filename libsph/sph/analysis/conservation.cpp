@@ -21,7 +21,9 @@ double ConservationReport::get(const std::string& key) const {
 
 namespace {
 
-double norm3(double a, double b, double c) { return std::sqrt(a * a + b * b + c * c); }
+double norm3(double a, double b, double c) {
+  return std::sqrt(a * a + b * b + c * c);
+}
 
 /// The run's diagnostics table, with the columns every report needs checked.
 io::NumericTable read_diagnostics(const std::string& path) {
@@ -40,10 +42,37 @@ io::NumericTable read_diagnostics(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   auto table = io::parse_numeric_table(text.str(), '\t', file);
-  for (const char* need : {"step", "time", "E_kin", "E_int", "E_pot", "E_tot", "p_x", "p_y",
-                           "p_z", "L_x", "L_y", "L_z", "wall_s", "updates_per_s"})
+  for (const char* need : {"step", "time", "E_kin", "E_int", "E_pot", "E_tot", "p_x", "p_y", "p_z",
+                           "L_x", "L_y", "L_z", "wall_s", "updates_per_s"})
     if (!table.column(need)) throw InputError(file, std::string("lacks the column '") + need + "'");
   return table;
+}
+
+/// Per row, the drifts from the first row (E_tot - E_tot(0) signed, |p - p(0)|, |L - L(0)|),
+/// and the scales they are judged by: the largest energy term, max |L|, max p_scale.
+struct Drifts {
+  std::vector<double> energy, momentum, angular_momentum;
+  double e_scale = 0, l_max = 0, p_scale = 0;
+  bool has_pscale = false;
+};
+
+Drifts drifts(const io::NumericTable& t) {
+  const auto get = [&](const char* name) { return t.values(name); };
+  const auto E = get("E_tot"), Ek = get("E_kin"), Ei = get("E_int"), Ep = get("E_pot"),
+             px = get("p_x"), py = get("p_y"), pz = get("p_z"), Lx = get("L_x"), Ly = get("L_y"),
+             Lz = get("L_z");
+  Drifts d;
+  d.has_pscale = t.column("p_scale").has_value();
+  const auto ps = d.has_pscale ? t.values("p_scale") : std::vector<double>(E.size(), 0.0);
+  for (std::size_t r = 0; r < E.size(); ++r) {
+    d.e_scale = std::max({d.e_scale, std::abs(Ek[r]), std::abs(Ei[r]), std::abs(Ep[r])});
+    d.l_max = std::max(d.l_max, norm3(Lx[r], Ly[r], Lz[r]));
+    d.p_scale = std::max(d.p_scale, ps[r]);
+    d.energy.push_back(E[r] - E[0]);
+    d.momentum.push_back(norm3(px[r] - px[0], py[r] - py[0], pz[r] - pz[0]));
+    d.angular_momentum.push_back(norm3(Lx[r] - Lx[0], Ly[r] - Ly[0], Lz[r] - Lz[0]));
+  }
+  return d;
 }
 
 }  // namespace
@@ -56,26 +85,15 @@ ConservationReport conservation_report(const std::string& path) {
   for (std::size_t k = 0; k < header.size(); ++k) col[header[k]] = k;
   auto at = [&](std::size_t r, const char* name) { return rows[r][col.at(name)]; };
   const std::size_t n = rows.size();
-  double e_scale = 0, de_max = 0, dp_max = 0, dl_max = 0, l_max = 0, p_scale = 0;
-  const bool has_pscale = col.count("p_scale") > 0;
+  const Drifts d = drifts(table);
+  double de_max = 0, dp_max = 0, dl_max = 0;
   for (std::size_t r = 0; r < n; ++r) {
-    e_scale = std::max({e_scale, std::abs(at(r, "E_kin")), std::abs(at(r, "E_int")),
-                        std::abs(at(r, "E_pot"))});
-    de_max = std::max(de_max, std::abs(at(r, "E_tot") - at(0, "E_tot")));
-    dp_max = std::max(dp_max, norm3(at(r, "p_x") - at(0, "p_x"), at(r, "p_y") - at(0, "p_y"),
-                                    at(r, "p_z") - at(0, "p_z")));
-    dl_max = std::max(dl_max, norm3(at(r, "L_x") - at(0, "L_x"), at(r, "L_y") - at(0, "L_y"),
-                                    at(r, "L_z") - at(0, "L_z")));
-    l_max = std::max(l_max, norm3(at(r, "L_x"), at(r, "L_y"), at(r, "L_z")));
-    if (has_pscale) p_scale = std::max(p_scale, at(r, "p_scale"));
+    de_max = std::max(de_max, std::abs(d.energy[r]));
+    dp_max = std::max(dp_max, d.momentum[r]);
+    dl_max = std::max(dl_max, d.angular_momentum[r]);
   }
   const std::size_t e = n - 1;
-  const double de_end = std::abs(at(e, "E_tot") - at(0, "E_tot"));
-  const double dp_end = norm3(at(e, "p_x") - at(0, "p_x"), at(e, "p_y") - at(0, "p_y"),
-                              at(e, "p_z") - at(0, "p_z"));
-  const double dl_end = norm3(at(e, "L_x") - at(0, "L_x"), at(e, "L_y") - at(0, "L_y"),
-                              at(e, "L_z") - at(0, "L_z"));
-  auto rel = [](double d, double scale) { return scale > 0 ? d / scale : std::nan(""); };
+  auto rel = [](double x, double scale) { return scale > 0 ? x / scale : std::nan(""); };
 
   // Cost: wall_s is cumulative; weight each step's rate by its wall time.
   double weighted = 0, weight = 0;
@@ -94,15 +112,15 @@ ConservationReport conservation_report(const std::string& path) {
        {"t_end", at(e, "time")},
        {"E_tot_start", at(0, "E_tot")},
        {"E_tot_end", at(e, "E_tot")},
-       {"E_scale", e_scale},
-       {"dE_rel_max", rel(de_max, e_scale)},
-       {"dE_rel_end", rel(de_end, e_scale)},
+       {"E_scale", d.e_scale},
+       {"dE_rel_max", rel(de_max, d.e_scale)},
+       {"dE_rel_end", rel(std::abs(d.energy[e]), d.e_scale)},
        {"dp_abs_max", dp_max},
-       {"dp_abs_end", dp_end},
-       {"dp_rel_max", has_pscale ? rel(dp_max, p_scale) : std::nan("")},
+       {"dp_abs_end", d.momentum[e]},
+       {"dp_rel_max", d.has_pscale ? rel(dp_max, d.p_scale) : std::nan("")},
        {"dL_abs_max", dl_max},
-       {"dL_abs_end", dl_end},
-       {"dL_rel_max", rel(dl_max, l_max)},
+       {"dL_abs_end", d.angular_momentum[e]},
+       {"dL_rel_max", rel(dl_max, d.l_max)},
        {"wall_s", at(e, "wall_s")},
        {"mean_updates_per_s", weight > 0 ? weighted / weight : std::nan("")}};
   // Per-phase totals (columns after updates_per_s).
@@ -117,30 +135,18 @@ ConservationReport conservation_report(const std::string& path) {
 
 ConservationHistory conservation_history(const std::string& path) {
   const auto t = read_diagnostics(path);
-  const auto get = [&](const char* name) { return t.values(name); };
-  const auto time = get("time"), E = get("E_tot"), Ek = get("E_kin"), Ei = get("E_int"),
-             Ep = get("E_pot"), px = get("p_x"), py = get("p_y"), pz = get("p_z"), Lx = get("L_x"),
-             Ly = get("L_y"), Lz = get("L_z");
-  const std::size_t n = time.size();
-  double e_scale = 0, l_max = 0, p_scale = 0;
-  const bool has_pscale = t.column("p_scale").has_value();
-  const auto ps = has_pscale ? t.values("p_scale") : std::vector<double>(n, 0.0);
-  for (std::size_t r = 0; r < n; ++r) {
-    e_scale = std::max({e_scale, std::abs(Ek[r]), std::abs(Ei[r]), std::abs(Ep[r])});
-    l_max = std::max(l_max, norm3(Lx[r], Ly[r], Lz[r]));
-    p_scale = std::max(p_scale, ps[r]);
-  }
+  const Drifts d = drifts(t);
+  const std::size_t n = d.energy.size();
   ConservationHistory h;
-  h.time = time;
+  h.time = t.values("time");
   h.dt = t.column("dt") ? t.values("dt") : std::vector<double>(n, std::nan(""));
-  h.momentum_relative = has_pscale && p_scale > 0;
-  h.angular_relative = l_max > 0;
+  h.momentum_relative = d.has_pscale && d.p_scale > 0;
+  h.angular_relative = d.l_max > 0;
   for (std::size_t r = 0; r < n; ++r) {
-    h.energy.push_back(e_scale > 0 ? (E[r] - E[0]) / e_scale : std::nan(""));
-    const double dp = norm3(px[r] - px[0], py[r] - py[0], pz[r] - pz[0]);
-    h.momentum.push_back(h.momentum_relative ? dp / p_scale : dp);
-    const double dl = norm3(Lx[r] - Lx[0], Ly[r] - Ly[0], Lz[r] - Lz[0]);
-    h.angular_momentum.push_back(h.angular_relative ? dl / l_max : dl);
+    h.energy.push_back(d.e_scale > 0 ? d.energy[r] / d.e_scale : std::nan(""));
+    h.momentum.push_back(h.momentum_relative ? d.momentum[r] / d.p_scale : d.momentum[r]);
+    h.angular_momentum.push_back(h.angular_relative ? d.angular_momentum[r] / d.l_max
+                                                    : d.angular_momentum[r]);
   }
   return h;
 }
@@ -163,8 +169,8 @@ std::string format_report_tsv(const ConservationReport& r) {
 std::string format_report_json(const ConservationReport& r) {
   std::string s = "{";
   for (std::size_t k = 0; k < r.values.size(); ++k)
-    s += (k ? ", \"" : "\"") + r.values[k].first + "\": " +
-         (std::isfinite(r.values[k].second) ? num(r.values[k].second) : "null");
+    s += (k ? ", \"" : "\"") + r.values[k].first +
+         "\": " + (std::isfinite(r.values[k].second) ? num(r.values[k].second) : "null");
   return s + "}\n";
 }
 

@@ -170,15 +170,10 @@ GroupShape measure_shape(std::span<const double> x, std::span<const double> y,
     s.surface_area_hull = CGAL::Polygon_mesh_processing::area(hull);
     alpha_shape(dt, points, cell_volume, s.alpha_radius, s, surface);
   } catch (const std::exception&) {
-    // CGAL's failures (precondition, assertion) give no shape rather than an abort.
-    const GroupShape axes_only = s;
-    s = GroupShape{};
-    s.axis_b_over_a = axes_only.axis_b_over_a;
-    s.axis_c_over_a = axes_only.axis_c_over_a;
-    s.axes = axes_only.axes;
-    s.spacing = axes_only.spacing;
-    s.surface_offset = nan;
-    s.alpha_radius = axes_only.alpha_radius;
+    // CGAL's failures (precondition, assertion) give no volumes rather than an abort; the
+    // axes, from Eigen, stand.
+    s.volume_hull_centres = s.surface_area_hull = s.volume_alpha_centres = nan;
+    s.surface_area_alpha = s.surface_offset = nan;
     if (surface) *surface = {};
     return s;
   }

@@ -39,7 +39,7 @@
 //    through them is 0.3 d deep (V + A d/2 gave +5% on the lattice ellipsoid); icgen's
 //    stretched-equal-area shells are thinner along the surface than across it, the outer
 //    shell lies 0.86 d deep (V + A d/2 gave -6% on the relaxed 5e4-particle Mars-mass
-//    target). The half cells give +0.6% and -1.3%: the surface particles per unit area say how
+//    target). The half cells give +0.6% and -1.7%: the surface particles per unit area say how
 //    thick their layer is. The hull takes the alpha surface's t (its own vertices are only
 //    the extreme points; its bridged concavities are the alpha shape's business).
 //    surface_area_alpha is the area of the surface through the centres (not offset).

@@ -16,6 +16,7 @@
 
 #include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
+#include "sph/core/format.hpp"
 #include "sph/core/phase_timer.hpp"
 #include "sph/core/sfc.hpp"
 #include "sph/integrator/checkpoint.hpp"
@@ -367,16 +368,10 @@ class Simulation {
     if (count > 10000 && !options_.force)
       throw InputError(scene_.run.output_dir,
                        std::string("this run would write ") + what +
-                           ": [run] snapshot_every = " + seconds_text(every) + " s over " +
-                           seconds_text(span) + " s; raise snapshot_every, or give --force");
+                           ": [run] snapshot_every = " + format_number(every, 6) + " s over " +
+                           format_number(span, 6) + " s; raise snapshot_every, or give --force");
     io::require_space(scene_.run.output_dir, static_cast<std::uint64_t>(std::min(total, 1e18)),
                       scene_.run.output_dir, std::string("the run's ") + what);
-  }
-
-  static std::string seconds_text(double x) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.6g", x);
-    return b;
   }
 
   void warn_about_scales() const {
@@ -610,13 +605,11 @@ RunSummary resume_scene(const scene::Scene& scene, const RunOptions& options) {
   io::Snapshot state = io::read_snapshot(path, ro);
   scene::Scene s = scene;
   s.run.output_dir = options.resume_dir;
-  if (state.header.time >= s.run.t_end * (1 - 1e-14)) {
-    char t[64];
-    std::snprintf(t, sizeof t, "%.9g", s.run.t_end);
-    throw InputError(options.resume_dir, std::string("the run has reached its t_end = ") + t +
-                                             " s: nothing to resume (extend it with --set "
-                                             "run.t_end=LATER)");
-  }
+  if (state.header.time >= s.run.t_end * (1 - 1e-14))
+    throw InputError(options.resume_dir,
+                     "the run has reached its t_end = " + format_number(s.run.t_end, 9) +
+                         " s: nothing to resume (extend it with --set "
+                         "run.t_end=LATER)");
   auto params = state.parameters;
   Simulation sim(s, std::move(state), options);
   sim.restore_run_state(params);

@@ -155,6 +155,15 @@ void write_field(hid_t group, const Particles& p, Field f) {
   write_string(dataset, "Description", std::string(fi.description));
 }
 
+/// Whether a file of these particles carries field f: snapshots' fields and `extra`, less
+/// `excluded` (write_contents and estimated_file_bytes agree through this).
+bool writes_field(Field f, const std::vector<Field>& extra, const std::vector<Field>& excluded) {
+  auto listed = [f](const std::vector<Field>& list) {
+    return std::find(list.begin(), list.end(), f) != list.end();
+  };
+  return (info(f).written || listed(extra)) && !listed(excluded);
+}
+
 void write_contents(hid_t file, const Snapshot& s, const std::vector<Field>& extra,
                     const std::vector<Field>& excluded) {
   const Particles& p = s.particles;
@@ -196,11 +205,8 @@ void write_contents(hid_t file, const Snapshot& s, const std::vector<Field>& ext
     for (const auto& [key, value] : s.parameters) write_string(params, key.c_str(), value);
   }
   Handle group = make_group(file, particle_group);
-  auto listed = [](const std::vector<Field>& list, Field f) {
-    return std::find(list.begin(), list.end(), f) != list.end();
-  };
   for (Field f : p.fields())
-    if ((info(f).written || listed(extra, f)) && !listed(excluded, f)) {
+    if (writes_field(f, extra, excluded)) {
       write_field(group, p, f);
       // SWIFT reads ICs by the singular names (SmoothingLength, InternalEnergy, Density):
       // a hard link under that name makes every file a valid SWIFT IC at no cost in space.
@@ -561,9 +567,7 @@ std::uint64_t estimated_file_bytes(const Particles& p, const std::vector<Field>&
                                    const std::vector<Field>& excluded) {
   std::uint64_t bytes = 0;
   for (Field f : p.fields()) {
-    const bool listed_extra = std::find(extra.begin(), extra.end(), f) != extra.end();
-    const bool listed_excluded = std::find(excluded.begin(), excluded.end(), f) != excluded.end();
-    if ((info(f).written || listed_extra) && !listed_excluded)
+    if (writes_field(f, extra, excluded))
       bytes += static_cast<std::uint64_t>(p.size()) * 8u *
                static_cast<std::uint64_t>(component_count(info(f).kind));
   }

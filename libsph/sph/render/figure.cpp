@@ -98,6 +98,29 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
   return ticks;
 }
 
+std::vector<std::pair<double, std::string>> labelled_ticks(double lo, double hi, bool log,
+                                                           int target) {
+  std::vector<std::pair<double, std::string>> ticks;
+  if (log) {
+    const int first = static_cast<int>(std::ceil(std::log10(lo) - 1e-9));
+    const int last = static_cast<int>(std::floor(std::log10(hi) + 1e-9));
+    const int stride = std::max(1, (last - first + 1 + target) / (target + 1));
+    for (int e = first; e <= last; ++e)
+      if ((e - first) % stride == 0)
+        ticks.emplace_back(std::pow(10.0, e), "10^{" + std::to_string(e) + "}");
+    if (ticks.size() >= 2) return ticks;
+    ticks.clear();  // less than two decades: round values on the log axis
+  }
+  for (const double v : nice_ticks(lo, hi, target))
+    if (!log || v > 0) ticks.emplace_back(v, tick_label(v));
+  if (log && ticks.size() < 2) {  // a very narrow range: label its ends
+    ticks.clear();
+    ticks.emplace_back(lo, tick_label(lo));
+    ticks.emplace_back(hi, tick_label(hi));
+  }
+  return ticks;
+}
+
 std::string tick_label(double v) {
   if (v == 0) return "0";
   const double a = std::abs(v);
@@ -168,28 +191,8 @@ Canvas compose_figure(const std::vector<double>& values, int nx, int ny, const C
   c.line(margin, bar_top, margin, bar_top + bar_h, black);
   c.line(margin + nx, bar_top, margin + nx, bar_top + bar_h, black);
   std::vector<std::pair<double, std::string>> ticks;  // (position 0..1, label)
-  if (scale.log) {
-    const double l0 = std::log10(scale.min), l1 = std::log10(scale.max);
-    const int first = static_cast<int>(std::ceil(l0 - 1e-9)),
-              last = static_cast<int>(std::floor(l1 + 1e-9));
-    const int stride = std::max(1, (last - first + 1 + 6) / 7);
-    for (int e = first; e <= last; ++e)
-      if ((e - first) % stride == 0)
-        ticks.emplace_back((e - l0) / (l1 - l0), "10^{" + std::to_string(e) + "}");
-    if (ticks.size() < 2) {  // less than two decades: round values on the log axis
-      ticks.clear();
-      for (const double v : nice_ticks(scale.min, scale.max, 6))
-        if (v > 0) ticks.emplace_back(scale.position(v), tick_label(v));
-      if (ticks.size() < 2) {  // a very narrow range: label its ends
-        ticks.clear();
-        ticks.emplace_back(0.0, tick_label(scale.min));
-        ticks.emplace_back(1.0, tick_label(scale.max));
-      }
-    }
-  } else {
-    for (const double v : nice_ticks(scale.min, scale.max, 5))
-      ticks.emplace_back(scale.position(v), tick_label(v));
-  }
+  for (const auto& [v, label] : labelled_ticks(scale.min, scale.max, scale.log, scale.log ? 6 : 5))
+    ticks.emplace_back(scale.position(v), label);
   int last_right = -1 << 30;  // labels that would touch the previous one are left out
   for (const auto& [t, label] : ticks) {
     const double x = margin + t * nx;

@@ -4,6 +4,7 @@
 // and a line saying what the picture shows. Pure layout over canvas.hpp.
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sph/render/canvas.hpp"
@@ -42,6 +43,12 @@ Canvas compose_figure(const std::vector<double>& values, int pixels_x, int pixel
 std::string time_label(double seconds);
 /// Ticks of a linear axis: about `target` round values (1, 2, 5 x 10^k) within [lo, hi].
 std::vector<double> nice_ticks(double lo, double hi, int target = 5);
+/// Labelled ticks of an axis over [lo, hi], as (value, label): on a log axis the decades
+/// "10^{k}" (every stride-th, at most target + 1), or when fewer than two fall inside, round
+/// values, or at least its two ends; on a linear axis nice_ticks(lo, hi, target). The colour
+/// bar and the plots share it.
+std::vector<std::pair<double, std::string>> labelled_ticks(double lo, double hi, bool log,
+                                                           int target);
 /// A tick label: "0", "2.5", "1500", "3x10^{9}" (markup) as short as exact.
 std::string tick_label(double value);
 

@@ -56,20 +56,7 @@ struct Axis {
     return p0 + t * (p1 - p0);
   }
   std::vector<std::pair<double, std::string>> ticks() const {
-    std::vector<std::pair<double, std::string>> t;
-    if (log) {
-      const int a = static_cast<int>(std::ceil(std::log10(lo) - 1e-9));
-      const int b = static_cast<int>(std::floor(std::log10(hi) + 1e-9));
-      const int stride = std::max(1, (b - a + 1 + 5) / 6);
-      for (int e = a; e <= b; ++e)
-        if ((e - a) % stride == 0)
-          t.emplace_back(std::pow(10.0, e), "10^{" + std::to_string(e) + "}");
-      if (t.size() >= 2) return t;
-      t.clear();
-    }
-    for (const double v : nice_ticks(lo, hi, 5))
-      if (!log || v > 0) t.emplace_back(v, tick_label(v));
-    return t;
+    return labelled_ticks(lo, hi, log, 5);
   }
 };
 

@@ -64,7 +64,6 @@ SlicePlane parse_slice(const std::string& s) {
 /// right, up, towards for the options: a projection plane "xy" (right x, up y), or a normal
 /// (up is the z axis projected into the picture, or y when looking along z).
 std::array<Vec3, 3> view_axes(const ImageOptions& o) {
-  std::optional<Vec3> normal = o.normal;
   if (o.slice && !o.slice->empty()) {
     const auto plane = parse_slice(*o.slice);
     if (plane.axis) {
@@ -75,8 +74,8 @@ std::array<Vec3, 3> view_axes(const ImageOptions& o) {
       return {axis(r), axis(u), cross(axis(r), axis(u))};
     }
   }
-  if (normal) {
-    const Vec3 towards = normalised(*normal, "--normal");
+  if (o.normal) {
+    const Vec3 towards = normalised(*o.normal, "--normal");
     const Vec3 up_hint = std::abs(towards[2]) > 0.999 ? axis(1) : axis(2);
     const Vec3 right = normalised(cross(up_hint, towards), "--normal");
     return {right, cross(towards, right), towards};
@@ -276,10 +275,13 @@ RenderedMap render_map(const io::Snapshot& snap, const ImageOptions& o, const st
     unit = "kg m^{-2}";
   } else {
     const auto& fi = info(*field);
-    quantity =
-        (fi.kind == FieldKind::vector3 || fi.kind == FieldKind::symmetric_tensor ? "|" : "") +
-        capitalised(fi.name) +
-        (fi.kind == FieldKind::vector3 || fi.kind == FieldKind::symmetric_tensor ? "|" : "");
+    // "Pressure", "|Velocity|"; along a line of sight "Mass-weighted pressure".
+    const bool magnitude = fi.kind == FieldKind::vector3 || fi.kind == FieldKind::symmetric_tensor;
+    const std::string name = capitalised(fi.name);
+    std::string lower = name;
+    lower[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(lower[0])));
+    const std::string shown = magnitude ? "|" + name + "|" : name;
+    quantity = slice ? shown : "Mass-weighted " + (magnitude ? shown : lower);
     unit = unit_label(fi.dimension);
     for (std::size_t k = 0; k < npix; ++k) {
       if (density_slice) {
@@ -292,12 +294,6 @@ RenderedMap render_map(const io::Snapshot& snap, const ImageOptions& o, const st
         out.values[k] = maps.volume[k] > 0 ? maps.field[k] : nan;
       }
     }
-    if (!slice)
-      quantity =
-          "Mass-weighted " +
-          (quantity[0] == '|'
-               ? quantity
-               : std::string(1, static_cast<char>(std::tolower(quantity[0]))) + quantity.substr(1));
   }
   out.text.quantity = quantity;
   out.text.unit = unit;
