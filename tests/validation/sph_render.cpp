@@ -188,6 +188,42 @@ TEST(SphRender, PixelWeightsAreThePixelIntegralsOfTheKernel) {
   }
 }
 
+TEST(SphRender, ParticleFarLargerThanThePictureIsQuickAndExact) {
+  // A zoom into one particle (radius 1e5 pixels): summing its 3e10 samples would take minutes;
+  // beyond 64 pixels the renderer takes the kernel's integral instead (the samples' sum agrees
+  // with it to 5e-7) and sweeps only the picture. Each pixel is then the kernel at its centre:
+  // m column(r/H)/H^2 and m W(r, h), to 1e-6 relative (the tables' interpolation).
+  const ProjectedKernel kernel(KernelType::wendland_c2);
+  Cloud c;
+  const double h = 1e5 / kernel.gamma();  // H = 1e5 pixels of 1 m
+  c.add(3e4, -2e4, 1e4, 7.0, h, 1.0);
+  View v;
+  v.width = 64;
+  v.pixels_x = v.pixels_y = 64;
+  const auto proj = sph::render::project(c.view(), v, kernel);
+  const auto cut = sph::render::cross_section(c.view(), v, kernel);
+  const double H = kernel.gamma() * h;
+  for (const int k : {0, 31 * 64 + 17, 64 * 64 - 1}) {
+    const double u = (k % 64 + 0.5) - 32, w = (k / 64 + 0.5) - 32;
+    const double R = std::hypot(u - 3e4, w + 2e4);
+    EXPECT_NEAR(proj.mass[static_cast<std::size_t>(k)] / (7.0 * kernel.column(R / H) / (H * H)),
+                1.0, 1e-6);
+    const double r = std::hypot(R, 1e4);
+    EXPECT_NEAR(cut.mass[static_cast<std::size_t>(k)] /
+                    (7.0 * sph::kernels::kernel_W<sph::kernels::WendlandC2<3>>(r, h)),
+                1.0, 1e-6);
+  }
+  // Whole inside a picture, such a particle (radius 100 pixels) keeps its mass to 1e-6 (the
+  // issue's bound; measured 6.5e-8).
+  Cloud inside;
+  inside.add(3.3, -1.7, 0.0, 5.0, 100.0 / kernel.gamma());
+  View big;
+  big.width = 256;
+  big.pixels_x = big.pixels_y = 256;
+  const auto whole = sph::render::project(inside.view(), big, kernel);
+  EXPECT_NEAR(sum(whole.mass) / 5.0, 1.0, 1e-6);
+}
+
 TEST(SphRender, CrossSectionMatchesDirectSum) {
   // A cross-section's pixel is the pixel average of sum m W; with pixels of h/8 it equals the
   // direct sum at the pixel centre to O((pixel/h)^2) ~ 1e-2 of the local curvature term, well

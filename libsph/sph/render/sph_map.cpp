@@ -11,6 +11,12 @@ namespace {
 constexpr int strip_rows = 8;
 constexpr double cells_per_radius = 8;  // sub-cells no larger than an eighth of the radius
 constexpr int max_subcells = 128;  // per pixel side: radius below 8/128 px -> whole into a pixel
+// From this radius (pixels, one sample per pixel) the samples' sum is the kernel's integral
+// times H^2 to 5e-7 (measured for the five kernels, any offset): it is used instead of
+// summing, which for a particle far larger than the picture would take longer than the
+// picture (a 1e5-pixel particle: 3e10 samples).
+constexpr double large_radius = 64;
+constexpr long unbounded = 1L << 40;
 
 double dot(const Vec3& a, double x, double y, double z) {
   return a[0] * x + a[1] * y + a[2] * z;
@@ -79,11 +85,11 @@ long floor_div(long a, long b) {
 /// (inside the picture or not) when rows span everything.
 template <bool Slice, class Out>
 double sweep(const Footprint& f, const ProjectedKernel& kernel, long row_lo, long row_hi,
-             Out&& out) {
+             long col_lo, long col_hi, Out&& out) {
   const long n = f.n;
   const double dn = f.n, inv_n = 1.0 / dn, inv_H2 = 1.0 / f.H2_px;
-  const long ka = static_cast<long>(std::floor((f.pu - f.radius) * dn));
-  const long kb = static_cast<long>(std::floor((f.pu + f.radius) * dn));
+  const long ka = std::max(static_cast<long>(std::floor((f.pu - f.radius) * dn)), col_lo * n);
+  const long kb = std::min(static_cast<long>(std::floor((f.pu + f.radius) * dn)), col_hi * n - 1);
   const long la = std::max(static_cast<long>(std::floor((f.pv - f.radius) * dn)), row_lo * n);
   const long lb = std::min(static_cast<long>(std::floor((f.pv + f.radius) * dn)), row_hi * n - 1);
   double sum = 0;
@@ -131,7 +137,10 @@ PixelMaps render(const MapParticles& p, const View& view, const ProjectedKernel&
     feet[i] = footprint<Slice>(p, i, view, kernel);
     if (!feet[i].valid || feet[i].n == 0) continue;
     const double s =
-        sweep<Slice>(feet[i], kernel, -(1L << 40), 1L << 40, [](long, long, double) {});
+        large_radius <= feet[i].radius
+            ? feet[i].H2_px * (Slice ? kernel.plane_total(std::sqrt(feet[i].qz2)) : 1.0)
+            : sweep<Slice>(feet[i], kernel, -unbounded, unbounded, -unbounded, unbounded,
+                           [](long, long, double) {});
     if (s > 0)
       scale[i] = feet[i].total / s;
     else
@@ -168,7 +177,7 @@ PixelMaps render(const MapParticles& p, const View& view, const ProjectedKernel&
         deposit(static_cast<long>(std::floor(f.pu)), static_cast<long>(std::floor(f.pv)), f.total);
         continue;
       }
-      sweep<Slice>(f, kernel, row_lo, row_hi,
+      sweep<Slice>(f, kernel, row_lo, row_hi, 0, nx,
                    [&](long pi, long pj, double w) { deposit(pi, pj, w * scale[i]); });
     }
   }

@@ -13,7 +13,9 @@
 // <.>_pixel is the pixel average, by the midpoint rule on sub-cells no larger than an eighth
 // of the particle's radius in the plane, then scaled so that the particle's pixel weights sum
 // to the exact integral over the plane (1 for the projection, plane_total(z_i/H)/H for the
-// cross-section: projected_kernel.hpp). A particle of radius below 1/16 pixel goes whole into
+// cross-section: projected_kernel.hpp); from a radius of 64 pixels the samples' sum is the
+// integral itself to 5e-7 and is not summed, so a particle far larger than the picture costs
+// only the picture's pixels. A particle of radius below 1/16 pixel goes whole into
 // the pixel of its centre.
 //
 // Reproducible: each pixel sums its particles in index order, whatever the thread count (the
