@@ -90,6 +90,21 @@ TEST(RenderFigure, TicksAndLabels) {
   EXPECT_FALSE(auto_scale({-1.0, 1.0, 1000.0}, std::nullopt, ColourMapName::viridis).log);
 }
 
+TEST(RenderFigure, SizeDoesNotDependOnTheTime) {
+  // A movie's frames differ in their time label only: the layout (one title line or two) must
+  // not follow its width, or frames change size. Every width from 200 to 700 pixels.
+  for (int nx = 200; nx <= 700; nx += 3) {
+    const std::vector<double> values(static_cast<std::size_t>(nx) * 50, 1.0);
+    FigureText text{"Surface density", "kg m^{-2}",
+                    "projected along (-0.577, -0.577, -0.577), wendland_c2", 0.0, 1e7};
+    const ColourScale scale;
+    const Canvas a = compose_figure(values, nx, 50, scale, text);
+    text.time = 3.3e5;  // "t = 3.82 d" against "t = 0 s"
+    const Canvas b = compose_figure(values, nx, 50, scale, text);
+    ASSERT_EQ(a.height(), b.height()) << nx << " pixels";
+  }
+}
+
 TEST(RenderCanvas, TextDrawsInkAndSuperscriptsAreSmaller) {
   Canvas c(200, 60);
   const int w = c.text(5, 40, "10^{20}", 20, Rgb{0, 0, 0});

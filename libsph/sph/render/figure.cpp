@@ -139,8 +139,12 @@ Canvas compose_figure(const std::vector<double>& values, int nx, int ny, const C
   const int margin = std::max(font, nx / 40);
   // The caption goes beside the time, or below it when the picture is too narrow for both.
   const std::string time_text = time_label(text.time);
+  // Decided by the caption and the widest time label of this form, not this one's time, so
+  // that every frame of a movie has the same size.
   const bool two_lines =
-      Canvas::text_width(time_text, font) + Canvas::text_width(text.caption, font) + font > nx;
+      std::max(Canvas::text_width(time_text, font), Canvas::text_width("t = -8.88e+88 d", font)) +
+          Canvas::text_width(text.caption, font) + font >
+      nx;
   const int title_h = font * (two_lines ? 3 : 2) + (two_lines ? font / 3 : 0);
   const int bar_h = std::max(10, ny / 28);
   const int ticks_h = font * 2;
