@@ -9,6 +9,7 @@ extern "C" {
 }
 
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "sph/core/error.hpp"
@@ -19,7 +20,8 @@ namespace sph::render {
 struct Mp4Writer::State {
   std::string path;
   io::AtomicOutput out;
-  int width = 0, height = 0;  // even
+  int frame_width = 0, frame_height = 0;  // as given
+  int width = 0, height = 0;              // even
   AVFormatContext* format = nullptr;
   AVCodecContext* codec = nullptr;
   AVStream* stream = nullptr;
@@ -62,6 +64,8 @@ struct Mp4Writer::State {
 Mp4Writer::Mp4Writer(const std::string& path, int width, int height, int fps)
     : state_(std::make_unique<State>(path)) {
   auto& s = *state_;
+  s.frame_width = width;
+  s.frame_height = height;
   s.width = width + (width % 2);
   s.height = height + (height % 2);
   av_log_set_level(AV_LOG_ERROR);  // the encoder's statistics are not the user's business
@@ -111,8 +115,12 @@ std::string Mp4Writer::encoder() const {
 
 void Mp4Writer::add(const Canvas& c) {
   auto& s = *state_;
-  for (int y = 0; y < std::min(c.height(), s.height); ++y)
-    for (int x = 0; x < std::min(c.width(), s.width); ++x) {
+  if (c.width() != s.frame_width || c.height() != s.frame_height)
+    throw std::logic_error("Mp4Writer: a frame of " + std::to_string(c.width()) + "x" +
+                           std::to_string(c.height()) + " in a video of " +
+                           std::to_string(s.frame_width) + "x" + std::to_string(s.frame_height));
+  for (int y = 0; y < c.height(); ++y)
+    for (int x = 0; x < c.width(); ++x) {
       const Rgb p = c.pixel(x, y);
       unsigned char* q =
           s.rgb.data() + 3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(s.width) +

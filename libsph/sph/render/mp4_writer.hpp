@@ -11,7 +11,8 @@ namespace sph::render {
 
 class Mp4Writer {
  public:
-  /// All frames must have this size (even numbers: odd ones are padded with white).
+  /// All frames must have this size (add throws std::logic_error otherwise); odd sizes are
+  /// padded with a white row or column (the encoder needs even ones).
   Mp4Writer(const std::string& path, int width, int height, int frames_per_second);
   ~Mp4Writer();
   Mp4Writer(const Mp4Writer&) = delete;
