@@ -120,10 +120,9 @@ TEST(GraniteSphere, StaysBoundedForTwoSoundCrossings) {
     const auto& p = s.particles;
     ASSERT_EQ(p.size(), n);
     for (Field fl : p.fields()) {
-      if (info(fl).kind == FieldKind::integer) continue;
-      const int comps = info(fl).kind == FieldKind::vector3 ? 3 : 1;
-      for (int c = 0; c < comps; ++c)
-        for (double x : comps == 3 ? p.vec(fl)[c] : p.real(fl))
+      // Real, vector and tensor components (integers and pools have none).
+      for (int c = 0; c < component_count(info(fl).kind); ++c)
+        for (double x : p.component(fl, c))
           ASSERT_TRUE(std::isfinite(x)) << f << ": " << info(fl).name;
     }
     const auto x = p.vec(Field::position), v = p.vec(Field::velocity);

@@ -1,7 +1,8 @@
 #pragma once
 // Bit-for-bit comparison of particle sets and snapshots (reproducibility tests: thread counts,
 // resumed runs, an effect that must change nothing): every component of every field of `a`
-// compared byte for byte with `b`'s (memcmp: -0 differs from +0, as a changed sum would).
+// compared byte for byte with `b`'s (memcmp: -0 differs from +0, as a changed sum would);
+// pools (flaw thresholds) whole, with their lengths.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -20,6 +21,12 @@ inline void expect_same_bits(const Particles& a, const Particles& b, const std::
     ASSERT_TRUE(b.has(f)) << what << ": " << fi.name;
     if (fi.kind == FieldKind::integer) {
       const auto x = a.integer(f), y = b.integer(f);
+      EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size_bytes()), 0) << what << ": " << fi.name;
+      continue;
+    }
+    if (fi.kind == FieldKind::pool) {  // the whole pool, referenced or not, and its length
+      const auto x = a.pool(f), y = b.pool(f);
+      ASSERT_EQ(x.size(), y.size()) << what << ": " << fi.name << " length";
       EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size_bytes()), 0) << what << ": " << fi.name;
       continue;
     }

@@ -12,9 +12,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdint>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -63,22 +63,41 @@ inline std::vector<std::string> snapshot_files(const std::string& dir) {
   return files;
 }
 
-/// Every value of every allocated real and vector field finite. Returns the number of
-/// non-finite values (0 when the check passes); reports the first few.
+/// Every value of every allocated real, vector and tensor field finite, and every pool entry
+/// a particle refers to (pool_index_of; unreferenced entries are not values of the run).
+/// Returns the number of non-finite values (0 when the check passes); reports the first few.
 inline std::size_t expect_all_finite(const io::Snapshot& s, const std::string& where) {
   const Particles& p = s.particles;
   std::size_t bad = 0;
+  auto id = [&](std::size_t i) {
+    return p.has(Field::particle_id) ? p.integer(Field::particle_id)[i]
+                                     : static_cast<std::int64_t>(-1);
+  };
   for (Field f : p.fields()) {
     const FieldInfo& fi = info(f);
-    if (fi.kind == FieldKind::integer) continue;
-    const int comps = fi.kind == FieldKind::vector3 ? 3 : 1;
-    for (int c = 0; c < comps; ++c) {
-      const std::span<const double> values = comps == 3 ? p.vec(f)[c] : p.real(f);
+    if (fi.kind == FieldKind::pool) {
+      const PoolIndex ix = pool_index_of(f);
+      if (!p.has(ix.first) || !p.has(ix.count)) continue;
+      const auto values = p.pool(f);
+      const auto first = p.integer(ix.first), count = p.integer(ix.count);
+      for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::int64_t k = 0; k < count[i]; ++k) {
+          const auto j = static_cast<std::size_t>(first[i] + k);
+          if (j < values.size() && std::isfinite(values[j])) continue;
+          if (++bad <= 5)
+            ADD_FAILURE() << where << ": " << fi.name << " flaw " << k << " of particle ID "
+                          << id(i) << " is "
+                          << (j < values.size() ? std::to_string(values[j]) : "beyond the pool");
+        }
+      continue;
+    }
+    for (int c = 0; c < component_count(fi.kind); ++c) {
+      const std::span<const double> values = p.component(f, c);
       for (std::size_t i = 0; i < values.size(); ++i)
         if (!std::isfinite(values[i])) {
           if (++bad <= 5)
-            ADD_FAILURE() << where << ": " << fi.name << "[" << c << "] of particle ID "
-                          << p.integer(Field::particle_id)[i] << " is " << values[i];
+            ADD_FAILURE() << where << ": " << fi.name << "[" << c << "] of particle ID " << id(i)
+                          << " is " << values[i];
         }
     }
   }
@@ -156,10 +175,10 @@ inline double run_energy_error(const std::string& out_dir) {
 
 /// The bounds a case states (each with its reason in the test).
 struct StabilityBounds {
-  Range rho;              ///< allowed density range, kg/m^3 (or code units)
-  Range u;                ///< allowed internal energy range
-  double dt_floor = 0;    ///< no chosen step below this
-  double energy_bound = 0;  ///< on energy_error()
+  Range rho;                             ///< allowed density range, kg/m^3 (or code units)
+  Range u;                               ///< allowed internal energy range
+  double dt_floor = 0;                   ///< no chosen step below this
+  double energy_bound = 0;               ///< on energy_error()
   double snapshot_every = 0, t_end = 0;  ///< the scene's, to tell cut steps from chosen ones
 };
 

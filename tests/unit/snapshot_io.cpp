@@ -1,6 +1,7 @@
 // Snapshot I/O in SWIFT's layout: bit-identical round trips (file and in-memory image),
 // SWIFT IC names written by another tool (h5py), unit conversion, and every bad-input case
-// of issue 2 with its own message and no output left behind.
+// of issue 2 with its own message and no output left behind; pools (the flaw thresholds):
+// round trips, SWIFT's layouts without FirstFlawIndices, and each refused index or value.
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
@@ -9,6 +10,8 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "sph/core/error.hpp"
 #include "sph/eos/material_ids.hpp"
@@ -39,11 +42,13 @@ void expect_identical(const Snapshot& a, const Snapshot& b) {
     if (fi.kind == FieldKind::integer) {
       for (std::size_t i = 0; i < n; ++i)
         ASSERT_EQ(a.particles.integer(f)[i], b.particles.integer(f)[i]) << fi.name;
+    } else if (fi.kind == FieldKind::pool) {  // its own length
+      const auto va = a.particles.pool(f), vb = b.particles.pool(f);
+      ASSERT_EQ(va.size(), vb.size()) << fi.name;
+      ASSERT_EQ(0, std::memcmp(va.data(), vb.data(), va.size_bytes())) << fi.name;
     } else {
-      const int comps = fi.kind == FieldKind::vector3 ? 3 : 1;
-      for (int c = 0; c < comps; ++c) {
-        const auto va = comps == 3 ? a.particles.vec(f)[c] : a.particles.real(f);
-        const auto vb = comps == 3 ? b.particles.vec(f)[c] : b.particles.real(f);
+      for (int c = 0; c < component_count(fi.kind); ++c) {
+        const auto va = a.particles.component(f, c), vb = b.particles.component(f, c);
         // Bit-identical: compare the representation, not a tolerance.
         ASSERT_EQ(0, std::memcmp(va.data(), vb.data(), n * sizeof(double))) << fi.name;
       }
@@ -190,16 +195,25 @@ std::string read_error(const std::string& path) {
   return "no error";
 }
 
-// Write a snapshot, then damage it with `edit` (an h5py snippet acting on file `f`).
-std::string damaged(const test::TempDir& dir, const std::string& edit) {
+// Write snapshot `s`, then edit it with `edit` (an h5py snippet acting on file `f`); the
+// file's path, or "" if the script failed.
+std::string edited(const test::TempDir& dir, const Snapshot& s, const std::string& edit) {
   const std::string path = dir.file("bad.h5");
-  write_snapshot(path, sample_snapshot(20));
+  write_snapshot(path, s);
   const std::string script = dir.file("edit.py");
   std::ofstream(script) << "import sys, h5py, numpy as np\nf = h5py.File(sys.argv[1], 'r+')\n"
                         << edit << "\nf.close()\n";
   const std::string cmd = std::string(SPH_TEST_PYTHON) + " " + script + " " + path;
-  if (std::system(cmd.c_str()) != 0) return "script failed";
-  return read_error(path);
+  return std::system(cmd.c_str()) == 0 ? path : "";
+}
+
+// Write a snapshot (by default sample_snapshot(20)), then damage it with `edit`: the error.
+std::string damaged(const test::TempDir& dir, const std::string& edit, const Snapshot& s) {
+  const std::string path = edited(dir, s, edit);
+  return path.empty() ? "script failed" : read_error(path);
+}
+std::string damaged(const test::TempDir& dir, const std::string& edit) {
+  return damaged(dir, edit, sample_snapshot(20));
 }
 
 TEST(SnapshotBadInput, MissingFile) {
@@ -337,6 +351,241 @@ TEST(SnapshotBadInput, FailedWriteKeepsExistingOutput) {
   remove_pending_temporaries();
   EXPECT_EQ(snapshot_to_bytes(read_snapshot(path)), before);
   EXPECT_EQ(dir.entries(), 1u);
+}
+
+// ---- pools: the flaw thresholds (FieldKind::pool) ---------------------------------------
+
+constexpr Field pool_field = Field::activation_thresholds;
+
+/// sample_snapshot with flaws: particle i has i % 4 of them, ascending; the pool is filled in
+/// reverse particle order (first indices out of particle order, as after a Morton sort).
+Snapshot flawed_snapshot(std::size_t n = 20) {
+  Snapshot s = sample_snapshot(n);
+  Particles& p = s.particles;
+  p.require(pool_field);
+  const auto first = p.integer(Field::first_flaw_index);
+  const auto count = p.integer(Field::flaw_count);
+  std::vector<double> pool;
+  for (std::size_t i = n; i-- > 0;) {
+    first[i] = static_cast<std::int64_t>(pool.size());
+    count[i] = static_cast<std::int64_t>(i % 4);
+    for (std::int64_t k = 0; k < count[i]; ++k)
+      pool.push_back(1e-4 * static_cast<double>(i + 1) + 1e-6 * static_cast<double>(k));
+  }
+  p.assign_pool(pool_field, std::move(pool));
+  return s;
+}
+
+std::vector<double> thresholds_of(const Particles& p, std::size_t i) {
+  const auto pool = p.pool(pool_field);
+  const auto first = static_cast<std::size_t>(p.integer(Field::first_flaw_index)[i]);
+  const auto count = static_cast<std::size_t>(p.integer(Field::flaw_count)[i]);
+  if (first + count > pool.size()) return {-1.0};
+  return {pool.begin() + static_cast<std::ptrdiff_t>(first),
+          pool.begin() + static_cast<std::ptrdiff_t>(first + count)};
+}
+
+void expect_same_thresholds(const Particles& a, const Particles& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_EQ(thresholds_of(a, i), thresholds_of(b, i)) << "particle " << i;
+}
+
+TEST(SnapshotPool, RoundTripIsBitIdentical) {
+  test::TempDir dir;
+  const Snapshot s = flawed_snapshot(257);
+  write_snapshot(dir.file("snap.h5"), s);
+  expect_identical(s, read_snapshot(dir.file("snap.h5")));
+  expect_identical(s, snapshot_from_bytes(snapshot_to_bytes(s), "image"));
+  // A 1D dataset of the pool's own length, with the unit metadata of every dataset.
+  hid_t f = H5Fopen(dir.file("snap.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  hid_t d = H5Dopen2(f, "/PartType0/ActivationThresholds", H5P_DEFAULT);
+  ASSERT_GE(d, 0);
+  hid_t space = H5Dget_space(d);
+  hsize_t dims[2] = {};
+  EXPECT_EQ(H5Sget_simple_extent_ndims(space), 1);
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  EXPECT_EQ(dims[0], s.particles.pool(pool_field).size());
+  for (const char* attr : {"Description", "U_M exponent", "Expression for physical CGS units",
+                           "Conversion factor to CGS (not including cosmological corrections)"})
+    EXPECT_GT(H5Aexists(d, attr), 0) << attr;
+  H5Sclose(space);
+  H5Dclose(d);
+  for (const char* name : {"/PartType0/NumFlaws", "/PartType0/FirstFlawIndices"})
+    EXPECT_GT(H5Lexists(f, name, H5P_DEFAULT), 0) << name;
+  H5Fclose(f);
+}
+
+TEST(SnapshotPool, EmptyPoolRoundTrips) {
+  Snapshot s = sample_snapshot(8);
+  s.particles.require(pool_field);  // every particle without flaws
+  const Snapshot back = snapshot_from_bytes(snapshot_to_bytes(s), "image");
+  ASSERT_TRUE(back.particles.has(pool_field));
+  EXPECT_TRUE(back.particles.pool(pool_field).empty());
+  expect_identical(s, back);
+}
+
+TEST(SnapshotPool, WrittenFieldsAndEstimateCountThePool) {
+  const Snapshot s = flawed_snapshot(100);
+  const std::size_t pool_bytes = 8 * s.particles.pool(pool_field).size();
+  Particles without = s.particles;
+  without.release(pool_field);
+  without.release(Field::first_flaw_index);
+  without.release(Field::flaw_count);
+  EXPECT_GE(estimated_file_bytes(s.particles), estimated_file_bytes(without) + pool_bytes);
+  const Particles w = written_fields(s.particles);
+  EXPECT_TRUE(w.has(pool_field));
+  EXPECT_EQ(w.pool(pool_field).size(), s.particles.pool(pool_field).size());
+  // A pool goes with its index fields: excluding one leaves out all three (the reader
+  // refuses NumFlaws without ActivationThresholds and the reverse).
+  const Particles cut = written_fields(s.particles, {Field::first_flaw_index});
+  for (Field f : {pool_field, Field::first_flaw_index, Field::flaw_count}) EXPECT_FALSE(cut.has(f));
+  const Snapshot back =
+      snapshot_from_bytes(snapshot_to_bytes(s, {}, {Field::first_flaw_index}), "image");
+  for (Field f : {pool_field, Field::first_flaw_index, Field::flaw_count})
+    EXPECT_FALSE(back.particles.has(f));
+}
+
+// SWIFT's own files carry FirstFlawIndices; a file without them is a ragged array in particle
+// order, the first indices the prefix sums of NumFlaws.
+const char* const to_ragged =
+    "g = f['PartType0']\n"
+    "c = g['NumFlaws'][:]\n"
+    "s = g['FirstFlawIndices'][:]\n"
+    "a = g['ActivationThresholds'][:]\n"
+    "ragged = np.concatenate([a[s[i]:s[i] + c[i]] for i in range(len(c))])\n"
+    "del g['FirstFlawIndices']\n"
+    "del g['ActivationThresholds']\n";
+
+TEST(SnapshotPool, FirstIndicesFromTheCountsWhenAbsent) {
+  test::TempDir dir;
+  const Snapshot s = flawed_snapshot(20);
+  const std::string path =
+      edited(dir, s, std::string(to_ragged) + "g['ActivationThresholds'] = ragged");
+  ASSERT_FALSE(path.empty());
+  const Snapshot back = read_snapshot(path);
+  const auto first = back.particles.integer(Field::first_flaw_index);
+  const auto count = back.particles.integer(Field::flaw_count);
+  std::int64_t sum = 0;
+  for (std::size_t i = 0; i < back.particles.size(); ++i) {
+    EXPECT_EQ(first[i], sum) << i;
+    sum += count[i];
+  }
+  EXPECT_EQ(static_cast<std::size_t>(sum), back.particles.pool(pool_field).size());
+  expect_same_thresholds(s.particles, back.particles);
+  EXPECT_EQ(
+      damaged(dir, std::string(to_ragged) + "g['ActivationThresholds'] = np.append(ragged, 1.0)",
+              s),
+      path +
+          ": without /PartType0/FirstFlawIndices, the entries of /PartType0/NumFlaws "
+          "must add up to the 31 entries of /PartType0/ActivationThresholds; they add up "
+          "to 30");
+}
+
+// Some SWIFT example scripts write ActivationThresholds as (N, K): row i holds particle i's
+// NumFlaws[i] <= K thresholds (here padded with NaN, which no particle refers to).
+const char* const to_rows =
+    "g = f['PartType0']\n"
+    "c = g['NumFlaws'][:]\n"
+    "s = g['FirstFlawIndices'][:]\n"
+    "a = g['ActivationThresholds'][:]\n"
+    "K = int(c.max())\n"
+    "m = np.full((len(c), K), np.nan)\n"
+    "for i in range(len(c)): m[i, :c[i]] = a[s[i]:s[i] + c[i]]\n"
+    "del g['FirstFlawIndices']\n"
+    "del g['ActivationThresholds']\n"
+    "g['ActivationThresholds'] = m\n";
+
+TEST(SnapshotPool, ReadsTheTwoDimensionalLayout) {
+  test::TempDir dir;
+  const Snapshot s = flawed_snapshot(20);
+  const std::string path = edited(dir, s, to_rows);
+  ASSERT_FALSE(path.empty());
+  const Snapshot back = read_snapshot(path);
+  EXPECT_EQ(back.particles.pool(pool_field).size(), 20u * 3u);
+  for (std::size_t i = 0; i < 20; ++i)
+    EXPECT_EQ(back.particles.integer(Field::first_flaw_index)[i], static_cast<std::int64_t>(3 * i));
+  expect_same_thresholds(s.particles, back.particles);
+  // Written back, it is the 1D layout with FirstFlawIndices, and reads the same.
+  expect_identical(back, snapshot_from_bytes(snapshot_to_bytes(back), "image"));
+  EXPECT_EQ(damaged(dir, std::string(to_rows) + "g['NumFlaws'][5] = 4", s),
+            path +
+                ": /PartType0/NumFlaws entry 5 (ID 6) is 4, more than the 3 columns of "
+                "/PartType0/ActivationThresholds");
+  EXPECT_NE(damaged(dir,
+                    std::string(to_rows) + "del g['ActivationThresholds']\n"
+                                           "g['ActivationThresholds'] = np.zeros((19, 3))",
+                    s)
+                .find("/PartType0/ActivationThresholds has shape (19, 3), expected (M,) or (N, K) "
+                      "with N = 20 particles"),
+            std::string::npos);
+}
+
+TEST(SnapshotPool, BadIndicesAreRefused) {
+  test::TempDir dir;
+  const Snapshot s = flawed_snapshot(20);
+  const std::string path = dir.file("bad.h5");
+  const std::size_t length = s.particles.pool(pool_field).size();
+  EXPECT_EQ(damaged(dir, "f['PartType0/FirstFlawIndices'][3] = " + std::to_string(length - 1), s),
+            path + ": /PartType0/FirstFlawIndices entry 3 (ID 4) is " + std::to_string(length - 1) +
+                " with 3 flaws (/PartType0/NumFlaws): beyond the " + std::to_string(length) +
+                " entries of /PartType0/ActivationThresholds");
+  EXPECT_EQ(damaged(dir, "f['PartType0/FirstFlawIndices'][3] = -2", s),
+            path + ": /PartType0/FirstFlawIndices entry 3 (ID 4) is negative (-2)");
+  EXPECT_EQ(damaged(dir, "f['PartType0/NumFlaws'][2] = -1", s),
+            path + ": /PartType0/NumFlaws entry 2 (ID 3) is negative (-1)");
+}
+
+TEST(SnapshotPool, BadThresholdsAreRefused) {
+  test::TempDir dir;
+  const Snapshot s = flawed_snapshot(20);
+  const std::string path = dir.file("bad.h5");
+  const auto j = static_cast<std::size_t>(s.particles.integer(Field::first_flaw_index)[3]);
+  auto entry = [&](std::size_t k) {
+    return "/PartType0/ActivationThresholds entry " + std::to_string(j + k) + " (flaw " +
+           std::to_string(k) + " of particle 3, ID 4) ";
+  };
+  auto at = [&](std::size_t k) {
+    return "f['PartType0/ActivationThresholds'][" + std::to_string(j + k) + "] = ";
+  };
+  EXPECT_EQ(damaged(dir, at(1) + "np.nan", s), path + ": " + entry(1) + "is not finite (nan)");
+  EXPECT_EQ(damaged(dir, at(0) + "-0.25", s), path + ": " + entry(0) + "is negative (-0.25)");
+  const std::string descending = damaged(dir, at(2) + "0.0", s);
+  EXPECT_EQ(
+      descending.rfind(path + ": " + entry(2) + "is 0, below the particle's previous flaw (", 0),
+      0u)
+      << descending;
+  EXPECT_NE(descending.find("): each particle's thresholds must ascend"), std::string::npos)
+      << descending;
+  // Entries no particle refers to are not judged: particle 0 has no flaws; a NaN after the
+  // last referenced entry of the (N, K) layout is covered above. Without validation the
+  // values pass.
+  const std::string nan_path = edited(dir, s, at(1) + "np.nan");
+  ReadOptions unchecked;
+  unchecked.validate = false;
+  EXPECT_TRUE(std::isnan(read_snapshot(nan_path, unchecked).particles.pool(pool_field)[j + 1]));
+}
+
+TEST(SnapshotPool, MissingPoolOrCountsAreRefused) {
+  test::TempDir dir;
+  const Snapshot s = flawed_snapshot(20);
+  const std::string path = dir.file("bad.h5");
+  EXPECT_EQ(damaged(dir, "del f['PartType0/ActivationThresholds']", s),
+            path +
+                ": /PartType0/NumFlaws and /PartType0/FirstFlawIndices need "
+                "/PartType0/ActivationThresholds, which is missing");
+  EXPECT_EQ(
+      damaged(dir, "del f['PartType0/ActivationThresholds']\ndel f['PartType0/FirstFlawIndices']",
+              s),
+      path + ": /PartType0/NumFlaws needs /PartType0/ActivationThresholds, which is missing");
+  EXPECT_EQ(damaged(dir, "del f['PartType0/NumFlaws']", s),
+            path + ": /PartType0/ActivationThresholds needs /PartType0/NumFlaws, which is missing");
+  // The structure is checked with or without value validation.
+  const std::string no_pool = edited(dir, s, "del f['PartType0/ActivationThresholds']");
+  ReadOptions unchecked;
+  unchecked.validate = false;
+  EXPECT_THROW(read_snapshot(no_pool, unchecked), InputError);
 }
 
 }  // namespace

@@ -20,6 +20,8 @@
 //  - No NaN: every snapshot value finite (the run itself stops loudly on a bad value).
 //  - The collapse is under way: E_kin(0.8) > 0.1 G M^2 / R (measured 0.28; the gas starts at
 //    rest and falls for about one free-fall time, ~1.1 at the mean density).
+#include "sph/icgen/evrard.hpp"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -31,13 +33,12 @@
 #include <string>
 #include <vector>
 
-#include "sph/icgen/evrard.hpp"
 #include "sph/icgen/test_problems_analysis.hpp"
 #include "sph/integrator/simulation.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/scene/scene.hpp"
-#include "support/temp_dir.hpp"
 #include "support/diagnostics_columns.hpp"
+#include "support/temp_dir.hpp"
 
 namespace {
 
@@ -111,11 +112,12 @@ TEST(Evrard, CollapseConservesEnergyToOnePercent) {
   const double epot0 = d["E_pot"].front(), etot0 = d["E_tot"].front();
   const double max_rel = max_energy_error(d["E_tot"]);
   const double ekin_end = d["E_kin"].back();
-  std::printf("Evrard: %zu particles, %ld steps in %.1f s wall; E_pot(0) = %.5f (exact -2/3), "
-              "E_tot(0) = %.5f (exact -0.6167); max |dE_tot|/|E_tot(0)| = %.3e; "
-              "E_kin(0.8) = %.4f, E_pot(0.8) = %.4f; momentum drift %.2e\n",
-              n, summary.steps, wall, epot0, etot0, max_rel, ekin_end, d["E_pot"].back(),
-              summary.momentum_drift);
+  std::printf(
+      "Evrard: %zu particles, %ld steps in %.1f s wall; E_pot(0) = %.5f (exact -2/3), "
+      "E_tot(0) = %.5f (exact -0.6167); max |dE_tot|/|E_tot(0)| = %.3e; "
+      "E_kin(0.8) = %.4f, E_pot(0.8) = %.4f; momentum drift %.2e\n",
+      n, summary.steps, wall, epot0, etot0, max_rel, ekin_end, d["E_pot"].back(),
+      summary.momentum_drift);
   EXPECT_NEAR(summary.time, 0.8, 1e-12);
   EXPECT_NEAR(epot0, -2.0 / 3.0, 0.025 * 2.0 / 3.0);
   EXPECT_NEAR(etot0, -0.6167, 0.025 * 2.0 / 3.0);
@@ -128,22 +130,20 @@ TEST(Evrard, CollapseConservesEnergyToOnePercent) {
   EXPECT_EQ(end.particles.size(), n);
   ASSERT_TRUE(end.particles.has(Field::potential));
   for (Field f : end.particles.fields()) {
-    if (info(f).kind == FieldKind::integer) continue;
-    const int comps = info(f).kind == FieldKind::vector3 ? 3 : 1;
-    for (int c = 0; c < comps; ++c) {
-      const auto v = comps == 3 ? end.particles.vec(f)[c] : end.particles.real(f);
-      for (double x : v) ASSERT_TRUE(std::isfinite(x)) << info(f).name;
-    }
+    // Real, vector and tensor components (integers and pools have none).
+    for (int c = 0; c < component_count(info(f).kind); ++c)
+      for (double x : end.particles.component(f, c)) ASSERT_TRUE(std::isfinite(x)) << info(f).name;
   }
 }
 
 TEST(Evrard, FixedSofteningConservesEnergyToTwoPerMille) {
   const EvrardRun run = run_evrard("0.02");
   const double max_rel = max_energy_error(run.d.at("E_tot"));
-  std::printf("Evrard, fixed softening 0.02: %zu particles, %ld steps in %.1f s wall; E_pot(0) "
-              "= %.5f; max |dE_tot|/|E_tot(0)| = %.3e; E_kin(0.8) = %.4f\n",
-              run.n, run.summary.steps, run.wall, run.d.at("E_pot").front(), max_rel,
-              run.d.at("E_kin").back());
+  std::printf(
+      "Evrard, fixed softening 0.02: %zu particles, %ld steps in %.1f s wall; E_pot(0) "
+      "= %.5f; max |dE_tot|/|E_tot(0)| = %.3e; E_kin(0.8) = %.4f\n",
+      run.n, run.summary.steps, run.wall, run.d.at("E_pot").front(), max_rel,
+      run.d.at("E_kin").back());
   EXPECT_LT(max_rel, 2e-3);
   EXPECT_GT(run.d.at("E_kin").back(), 0.1);
 }

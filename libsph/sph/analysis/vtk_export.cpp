@@ -91,6 +91,9 @@ void write_vtu(const io::Snapshot& snapshot, const std::string& path) {
   for (Field f : p.fields()) {
     if (f == Field::position) continue;
     const FieldInfo& fi = info(f);
+    // A pool (the flaw thresholds) is not one value per particle: no point data. Its index
+    // fields (NumFlaws, FirstFlawIndices) are ordinary integer point data.
+    if (fi.kind == FieldKind::pool) continue;
     const std::string name(fi.swift_name);
     if (fi.kind == FieldKind::integer) {
       vtkNew<vtkTypeInt64Array> a;

@@ -1,5 +1,8 @@
 #include "sph/core/fields.hpp"
 
+#include <stdexcept>
+#include <string>
+
 namespace sph {
 namespace {
 
@@ -88,6 +91,23 @@ constexpr std::array<FieldInfo, field_count> table{{
     {Field::plastic_strain, "plastic_strain", "PlasticStrains", "PlasticStrain", K::real, none,
      true, R::diagnostic,
      "Accumulated equivalent plastic strain: what the yield limit took from the stress, over 3G"},
+    {Field::damage_cuberoot, "damage_cuberoot", "CubeRootDamages", "", K::real, none, false,
+     R::evolved, "Cube root of the tensile damage, the integrated form (Benz & Asphaug 1995)"},
+    {Field::damage_cuberoot_rate, "damage_cuberoot_rate", "CubeRootDamageRates", "", K::real,
+     inverse_time, false, R::derived, "Time derivative of the cube root of the tensile damage"},
+    {Field::damage_cuberoot_half, "damage_cuberoot_half", "HalfStepCubeRootDamages", "", K::real,
+     none, false, R::evolved, "Leapfrog cube root of the tensile damage at the half step"},
+    {Field::damage, "damage", "Damages", "Damage", K::real, none, true, R::derived,
+     "Tensile damage D of the particles: 0 intact, 1 no tension and no shear stress"},
+    {Field::flaw_count, "flaw_count", "NumFlaws", "", K::integer, none, true, R::constant,
+     "Number of Weibull flaws of each particle"},
+    {Field::first_flaw_index, "first_flaw_index", "FirstFlawIndices", "", K::integer, none, true,
+     R::constant, "Index of each particle's first flaw in ActivationThresholds"},
+    {Field::activation_thresholds, "activation_thresholds", "ActivationThresholds", "", K::pool,
+     none, true, R::constant,
+     "Tensile strains at which the flaws activate, each particle's ascending (one flat array)"},
+    {Field::active_flaw_count, "active_flaw_count", "NumActiveFlaws", "", K::integer, none, true,
+     R::evolved, "Number of each particle's flaws activated so far"},
     {Field::clump_id, "clump_id", "ClumpIDs", "", K::integer, none, true, R::diagnostic,
      "Friends-of-friends clump of each particle (1 = most massive, 0: none)"},
     {Field::remnant_id, "remnant_id", "RemnantIDs", "", K::integer, none, true, R::diagnostic,
@@ -98,7 +118,7 @@ constexpr std::array<FieldInfo, field_count> table{{
 
 // What the leapfrog integrates (integrator/leapfrog.hpp): each quantity with its rate and its
 // half-step copy. Position is drifted by the half-step velocity (its rate's half-step copy).
-constexpr std::array<Evolution, 5> evolution_table{{
+constexpr std::array<Evolution, 6> evolution_table{{
     {Field::position, Field::velocity, Field::count_, false},
     {Field::velocity, Field::acceleration, Field::velocity_half, false},
     // u is held at its material's floor: 0 for an ideal gas (as SWIFT holds its minimal
@@ -107,6 +127,7 @@ constexpr std::array<Evolution, 5> evolution_table{{
     // Only with [hydro] density_estimate = "continuity"; otherwise rho is summed each step.
     {Field::density, Field::density_rate, Field::density_half, false},
     {Field::deviatoric_stress, Field::deviatoric_stress_rate, Field::deviatoric_stress_half, false},
+    {Field::damage_cuberoot, Field::damage_cuberoot_rate, Field::damage_cuberoot_half, false},
 }};
 
 constexpr bool table_in_enum_order() {
@@ -117,6 +138,11 @@ constexpr bool table_in_enum_order() {
 static_assert(table_in_enum_order(), "fields.cpp table must follow the Field enum");
 
 }  // namespace
+
+PoolIndex pool_index_of(Field pool) {
+  if (pool == Field::activation_thresholds) return {Field::first_flaw_index, Field::flaw_count};
+  throw std::logic_error("field '" + std::string(info(pool).name) + "' is not a pool");
+}
 
 const FieldInfo& info(Field f) {
   return table[index(f)];

@@ -44,6 +44,14 @@ enum class Field : std::uint8_t {
   deviatoric_stress_rate,  // dS/dt
   deviatoric_stress_half,  // leapfrog: S at the half step
   plastic_strain,          // accumulated equivalent plastic strain (strength: the yield limit)
+  damage_cuberoot,         // D^(1/3), the evolved form of the tensile damage (fracture)
+  damage_cuberoot_rate,    // d(D^(1/3))/dt
+  damage_cuberoot_half,    // leapfrog: D^(1/3) at the half step
+  damage,                  // tensile damage D in [0, 1] (fracture): (D^(1/3))^3
+  flaw_count,              // number of Weibull flaws of the particle (fracture)
+  first_flaw_index,        // where its activation thresholds start in activation_thresholds
+  activation_thresholds,   // pool: every particle's flaw activation strains, ascending each
+  active_flaw_count,       // flaws activated so far (they stay active)
   clump_id,
   remnant_id,
   disk_component,  // analyze disk: 0 planet, 1 disk, 2 escaping
@@ -54,8 +62,12 @@ inline constexpr std::size_t field_count = static_cast<std::size_t>(Field::count
 
 /// real: one double; vector3: x, y, z; symmetric_tensor: the six independent components of a
 /// symmetric 3x3 tensor in SWIFT's order xx, yy, zz, xy, xz, yz (files: an (N, 6) dataset);
-/// integer: one int64.
-enum class FieldKind : std::uint8_t { real, vector3, integer, symmetric_tensor };
+/// integer: one int64; pool: not one value per particle but a flat array of its own length,
+/// into which an integer field of the particles indexes (pool_index_of): the particles'
+/// flaw thresholds, particle i's being activation_thresholds[first_flaw_index[i] ...
+/// + flaw_count[i]) (SWIFT's strength layout). Reordering or selecting particles leaves a
+/// pool as it is (the indices move with the particles); appending concatenates pools.
+enum class FieldKind : std::uint8_t { real, vector3, integer, symmetric_tensor, pool };
 
 /// Number of double components of a kind (0 for integer).
 constexpr int component_count(FieldKind k) {
@@ -100,6 +112,13 @@ struct Evolution {
   /// (eos::Materials::lowest_internal_energy; 0 without materials).
   bool bounded_below;
 };
+
+/// A pool field's index and count fields (FieldKind::pool, above).
+struct PoolIndex {
+  Field first, count;
+};
+/// The index fields of pool field `pool`; throws std::logic_error if `pool` is not a pool.
+PoolIndex pool_index_of(Field pool);
 
 /// Metadata of one field.
 const FieldInfo& info(Field f);

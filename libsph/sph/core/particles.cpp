@@ -24,6 +24,8 @@ void Particles::check(Field f, FieldKind kind) const {
     throw std::logic_error("particle field '" + std::string(fi.name) + "' accessed as wrong kind");
 }
 
+// Pools (component_count 0, not integer) are skipped by resize, permute and select: only
+// their index fields, ordinary integer fields, follow the particles.
 void Particles::resize(std::size_t n) {
   for (Field f : fields()) {
     Storage& s = storage_[index(f)];
@@ -36,10 +38,16 @@ void Particles::resize(std::size_t n) {
 
 void Particles::require(Field f) {
   if (allocated_[index(f)]) return;
+  const FieldKind k = info(f).kind;
+  if (k == FieldKind::pool) {  // empty; its index fields zero: no particle has entries
+    const PoolIndex ix = pool_index_of(f);
+    require(ix.first);
+    require(ix.count);
+  }
   allocated_[index(f)] = true;
   Storage& s = storage_[index(f)];
-  const FieldKind k = info(f).kind;
   if (k == FieldKind::integer) s.integer.assign(size_, 0);
+  if (k == FieldKind::pool) s.real[0].clear();
   for (int c = 0; c < component_count(k); ++c) s.real[c].assign(size_, 0.0);
 }
 
@@ -94,6 +102,20 @@ std::span<const std::int64_t> Particles::integer(Field f) const {
   check(f, FieldKind::integer);
   return storage_[index(f)].integer;
 }
+std::span<double> Particles::pool(Field f) {
+  check(f, FieldKind::pool);
+  return storage_[index(f)].real[0];
+}
+std::span<const double> Particles::pool(Field f) const {
+  check(f, FieldKind::pool);
+  return storage_[index(f)].real[0];
+}
+void Particles::assign_pool(Field f, std::vector<double> values) {
+  if (info(f).kind != FieldKind::pool)
+    throw std::logic_error("particle field '" + std::string(info(f).name) + "' is not a pool");
+  require(f);
+  storage_[index(f)].real[0] = std::move(values);
+}
 
 void Particles::permute(std::span<const std::size_t> order) {
   if (order.size() != size_) throw std::logic_error("Particles::permute: order has wrong length");
@@ -108,6 +130,11 @@ void Particles::permute(std::span<const std::size_t> order) {
 }
 
 void Particles::append(const Particles& other) {
+  if (&other == this) {
+    const Particles copy = other;
+    append(copy);
+    return;
+  }
   const std::size_t n0 = size_;
   for (Field f : other.fields()) require(f);
   resize(n0 + other.size());
@@ -119,6 +146,23 @@ void Particles::append(const Particles& other) {
       std::copy(o.integer.begin(), o.integer.end(), s.integer.begin() + n0);
     for (int c = 0; c < component_count(k); ++c)
       std::copy(o.real[c].begin(), o.real[c].end(), s.real[c].begin() + n0);
+  }
+  // Pools: `other`'s entries go after this pool's, its particles' first indices with them.
+  for (Field f : fields()) {
+    if (info(f).kind != FieldKind::pool) continue;
+    const PoolIndex ix = pool_index_of(f);
+    auto& first = storage_[index(ix.first)].integer;
+    auto& count = storage_[index(ix.count)].integer;
+    if (!other.has(f)) {  // the appended particles have no entries in this pool
+      std::fill(first.begin() + static_cast<std::ptrdiff_t>(n0), first.end(), 0);
+      std::fill(count.begin() + static_cast<std::ptrdiff_t>(n0), count.end(), 0);
+      continue;
+    }
+    auto& values = storage_[index(f)].real[0];
+    const auto offset = static_cast<std::int64_t>(values.size());
+    const auto& appended = other.storage_[index(f)].real[0];
+    values.insert(values.end(), appended.begin(), appended.end());
+    for (std::size_t i = n0; i < size_; ++i) first[i] += offset;
   }
 }
 
@@ -147,8 +191,17 @@ std::size_t Particles::bytes_per_particle() const {
   std::size_t bytes = 0;
   for (Field f : fields()) {
     const FieldKind k = info(f).kind;
+    if (k == FieldKind::pool) continue;
     bytes += k == FieldKind::integer ? sizeof(std::int64_t) : component_count(k) * sizeof(double);
   }
+  return bytes;
+}
+
+std::size_t Particles::pool_bytes() const {
+  std::size_t bytes = 0;
+  for (Field f : fields())
+    if (info(f).kind == FieldKind::pool)
+      bytes += storage_[index(f)].real[0].size() * sizeof(double);
   return bytes;
 }
 

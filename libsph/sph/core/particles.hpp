@@ -4,6 +4,9 @@
 // `potential`. Vector fields are three separate component arrays (x, y, z) so that neighbour
 // and gravity loops stream through memory and vectorise. Particles can be put in
 // space-filling-curve order with one call that permutes every allocated field (sfc.hpp).
+// A pool field (FieldKind::pool: the flaw thresholds) is one flat array of its own length;
+// the particles' integer index fields (pool_index_of) point into it, so reordering,
+// resizing and selecting particles move only those indices, never the pool.
 #include <array>
 #include <cstdint>
 #include <span>
@@ -33,7 +36,8 @@ class Particles {
   void resize(std::size_t n);
 
   bool has(Field f) const noexcept { return allocated_[index(f)]; }
-  /// Allocate `f` (zero-filled) if it is not there yet.
+  /// Allocate `f` (zero-filled) if it is not there yet. A pool is allocated empty, together
+  /// with its index fields (zero: no entries), so that a pool never lacks them.
   void require(Field f);
   /// Free `f` and its memory.
   void release(Field f);
@@ -51,22 +55,35 @@ class Particles {
   std::span<const double> component(Field f, int c) const;
   std::span<std::int64_t> integer(Field f);
   std::span<const std::int64_t> integer(Field f) const;
+  /// The values of a pool field (its own length, not size()); particle i's entries are
+  /// pool(f)[first[i] .. first[i] + count[i]) with {first, count} = pool_index_of(f).
+  std::span<double> pool(Field f);
+  std::span<const double> pool(Field f) const;
+  /// Replace the values of pool field `f` (required first if absent). The index fields are
+  /// the caller's to set; nothing checks them here (io::validate_particles does).
+  void assign_pool(Field f, std::vector<double> values);
 
-  /// Reorder: afterwards particle i is the former particle order[i]. Every allocated field
-  /// moves together. `order` must be a permutation of 0..size()-1.
+  /// Reorder: afterwards particle i is the former particle order[i]. Every allocated
+  /// per-particle field moves together (pools stay). `order` must be a permutation of
+  /// 0..size()-1.
   void permute(std::span<const std::size_t> order);
   /// Append the particles of `other` (which must hold the same fields, or a superset is
-  /// narrowed; missing fields in `other` are zero-filled).
+  /// narrowed; missing fields in `other` are zero-filled). A pool of `other` is appended to
+  /// this one and the appended particles' first indices are offset by this pool's former
+  /// length; particles from a side without the pool get no entries (count and first 0).
   void append(const Particles& other);
-  /// Keep only particles whose `keep` flag is set, in order.
+  /// Keep only particles whose `keep` flag is set, in order. Pools stay whole (entries of
+  /// dropped particles remain, unreferenced).
   void select(std::span<const std::uint8_t> keep);
 
-  /// Bytes of field storage per particle (for benchmarks).
+  /// Bytes of field storage per particle (for benchmarks). Pools are not per particle and
+  /// not included: pool_bytes() gives their total.
   std::size_t bytes_per_particle() const;
+  std::size_t pool_bytes() const;
 
  private:
   struct Storage {
-    std::array<std::vector<double>, 6> real;  // component arrays; scalars use [0]
+    std::array<std::vector<double>, 6> real;  // component arrays; scalars and pools use [0]
     std::vector<std::int64_t> integer;
   };
   void check(Field f, FieldKind kind) const;

@@ -4,9 +4,11 @@
 #include <hdf5_hl.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "sph/core/constants.hpp"
@@ -115,7 +117,14 @@ void write_field(hid_t group, const Particles& p, Field f) {
       throw std::runtime_error("HDF5: cannot write dataset " + name);
   };
   const int comps = component_count(fi.kind);
-  if (comps > 1) {  // vectors (N, 3) and symmetric tensors (N, 6), as SWIFT writes them
+  if (fi.kind == FieldKind::pool) {  // a 1D dataset of its own length (SWIFT's strength layout)
+    const auto values = p.pool(f);
+    hsize_t dims[1] = {values.size()};
+    Handle space = detail::dataspace_handle(H5Screate_simple(1, dims, nullptr));
+    const double nothing = 0;  // a buffer for an empty pool
+    create_and_write(H5T_IEEE_F64LE, space, H5T_NATIVE_DOUBLE,
+                     values.empty() ? &nothing : values.data());
+  } else if (comps > 1) {  // vectors (N, 3) and symmetric tensors (N, 6), as SWIFT writes them
     hsize_t dims[2] = {n, static_cast<hsize_t>(comps)};
     Handle space = detail::dataspace_handle(H5Screate_simple(2, dims, nullptr));
     std::vector<double> buffer(static_cast<std::size_t>(comps) * n);
@@ -155,13 +164,38 @@ void write_field(hid_t group, const Particles& p, Field f) {
   write_string(dataset, "Description", std::string(fi.description));
 }
 
-/// Whether a file of these particles carries field f: snapshots' fields and `extra`, less
-/// `excluded` (write_contents and estimated_file_bytes agree through this).
-bool writes_field(Field f, const std::vector<Field>& extra, const std::vector<Field>& excluded) {
+/// Whether field f is among the fields written: snapshots' fields and `extra`, less `excluded`.
+bool listed_for_writing(Field f, const std::vector<Field>& extra,
+                        const std::vector<Field>& excluded) {
   auto listed = [f](const std::vector<Field>& list) {
     return std::find(list.begin(), list.end(), f) != list.end();
   };
   return (info(f).written || listed(extra)) && !listed(excluded);
+}
+
+/// The pool field that `f` indexes (first or count), if any.
+std::optional<Field> pool_indexed_by(Field f) {
+  for (const auto& fi : all_fields())
+    if (fi.kind == FieldKind::pool) {
+      const PoolIndex ix = pool_index_of(fi.field);
+      if (ix.first == f || ix.count == f) return fi.field;
+    }
+  return std::nullopt;
+}
+
+/// Whether a file of particles `p` carries field f (write_contents, estimated_file_bytes and
+/// written_fields agree through this): an allocated field listed for writing, except that a
+/// pool and its two index fields are written together or not at all (a reader needs all
+/// three: NumFlaws without ActivationThresholds is refused).
+bool writes_field(const Particles& p, Field f, const std::vector<Field>& extra,
+                  const std::vector<Field>& excluded) {
+  auto listed = [&](Field g) { return p.has(g) && listed_for_writing(g, extra, excluded); };
+  if (!listed(f)) return false;
+  const std::optional<Field> pool =
+      info(f).kind == FieldKind::pool ? std::optional<Field>(f) : pool_indexed_by(f);
+  if (!pool) return true;
+  const PoolIndex ix = pool_index_of(*pool);
+  return listed(*pool) && listed(ix.first) && listed(ix.count);
 }
 
 void write_contents(hid_t file, const Snapshot& s, const std::vector<Field>& extra,
@@ -206,7 +240,7 @@ void write_contents(hid_t file, const Snapshot& s, const std::vector<Field>& ext
   }
   Handle group = make_group(file, particle_group);
   for (Field f : p.fields())
-    if (writes_field(f, extra, excluded)) {
+    if (writes_field(p, f, extra, excluded)) {
       write_field(group, p, f);
       // SWIFT reads ICs by the singular names (SmoothingLength, InternalEnergy, Density):
       // a hard link under that name makes every file a valid SWIFT IC at no cost in space.
@@ -291,6 +325,23 @@ std::string dataset_path(const std::string& dataset) {
   return std::string(particle_group) + "/" + dataset;
 }
 
+// A particle dataset opened for reading, with its shape. InputError naming `where` in file
+// `name` if it is not a dataset.
+struct OpenDataset {
+  Handle dataset;
+  int rank = 0;
+  std::array<hsize_t, H5S_MAX_RANK> dims{};
+};
+OpenDataset open_dataset(hid_t group, const std::string& dataset_name, const std::string& where,
+                         const std::string& name) {
+  OpenDataset d{detail::dataset_handle(H5Dopen2(group, dataset_name.c_str(), H5P_DEFAULT))};
+  if (!d.dataset.valid()) throw InputError(name, where + " cannot be opened as a dataset");
+  Handle space = detail::dataspace_handle(H5Dget_space(d.dataset));
+  d.rank = H5Sget_simple_extent_ndims(space);
+  if (d.rank > 0) H5Sget_simple_extent_dims(space, d.dims.data(), nullptr);
+  return d;
+}
+
 // Read one field from `group` if a dataset of either SWIFT name is there; checks the shape.
 bool read_field(hid_t group, Field f, Particles& p, std::size_t& n, bool& n_known,
                 const FileUnits& units, const std::string& name) {
@@ -301,12 +352,10 @@ bool read_field(hid_t group, Field f, Particles& p, std::size_t& n, bool& n_know
     dataset_name = fi.ic_name;
   }
   const std::string where = dataset_path(dataset_name);
-  Handle dataset = detail::dataset_handle(H5Dopen2(group, dataset_name.c_str(), H5P_DEFAULT));
-  if (!dataset.valid()) throw InputError(name, where + " cannot be opened as a dataset");
-  Handle space = detail::dataspace_handle(H5Dget_space(dataset));
-  const int rank = H5Sget_simple_extent_ndims(space);
-  hsize_t dims[H5S_MAX_RANK] = {};
-  if (rank > 0) H5Sget_simple_extent_dims(space, dims, nullptr);
+  const OpenDataset opened = open_dataset(group, dataset_name, where, name);
+  const Handle& dataset = opened.dataset;
+  const int rank = opened.rank;
+  const hsize_t* dims = opened.dims.data();
   const int comps = component_count(fi.kind);
   const bool vector = comps > 1;
   const bool shape_ok = vector ? (rank == 2 && dims[1] == static_cast<hsize_t>(comps))
@@ -369,6 +418,100 @@ bool read_field(hid_t group, Field f, Particles& p, std::size_t& n, bool& n_know
   return true;
 }
 
+/// ", ID 4": particle i's ID in messages, where the particles have IDs.
+std::string id_suffix(const Particles& p, std::size_t i) {
+  return p.has(Field::particle_id) ? ", ID " + std::to_string(p.integer(Field::particle_id)[i])
+                                   : "";
+}
+/// "entry 3 (ID 4)": particle i in a message about a per-particle dataset.
+std::string particle_entry(const Particles& p, std::size_t i) {
+  const std::string id = id_suffix(p, i);
+  return "entry " + std::to_string(i) + (id.empty() ? "" : " (" + id.substr(2) + ")");
+}
+
+// Read pool field f if its dataset is there: (M,), any M, or SWIFT example scripts' (N, K),
+// row i holding particle i's thresholds (then flattened; `row_width` = K, else 0).
+bool read_pool(hid_t group, Field f, Particles& p, std::size_t n, hsize_t& row_width,
+               const FileUnits& units, const std::string& name) {
+  const FieldInfo& fi = info(f);
+  const std::string dataset_name(fi.swift_name);
+  row_width = 0;
+  if (!has_link(group, dataset_name.c_str())) return false;
+  const std::string where = dataset_path(dataset_name);
+  const OpenDataset opened = open_dataset(group, dataset_name, where, name);
+  const Handle& dataset = opened.dataset;
+  const int rank = opened.rank;
+  const hsize_t* dims = opened.dims.data();
+  if (rank != 1 && !(rank == 2 && dims[0] == n)) {
+    std::ostringstream shape;
+    shape << '(';
+    for (int k = 0; k < rank; ++k) shape << (k ? ", " : "") << dims[k];
+    shape << (rank == 1 ? ",)" : ")");
+    throw InputError(name, where + " has shape " + shape.str() +
+                               ", expected (M,) or (N, K) with N = " + std::to_string(n) +
+                               " particles");
+  }
+  Handle type = detail::type_handle(H5Dget_type(dataset));
+  const H5T_class_t cls = H5Tget_class(type);
+  if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw InputError(name, where + " is not numeric");
+  if (rank == 2) row_width = dims[1];
+  std::vector<double> values(rank == 2 ? dims[0] * dims[1] : dims[0]);
+  if (!values.empty() &&
+      H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
+    throw InputError(name, where + " cannot be read");
+  const double factor = units.to_si(fi.dimension);
+  if (factor != 1.0)
+    for (double& x : values) x *= factor;
+  p.assign_pool(f, std::move(values));  // requires the index fields too (zero if not read)
+  return true;
+}
+
+// Each pool's index fields as the file gives them: a pool needs its count field; without its
+// first field, first is i*K for an (N, K) pool, else the prefix sums of the counts (a ragged
+// array in particle order) when they add up to the pool's length. Index fields without
+// their pool are refused. `in_file` says which datasets the file had.
+void complete_pools(Particles& p, const std::array<bool, field_count>& in_file,
+                    const std::array<hsize_t, field_count>& row_width, const std::string& name) {
+  for (const auto& fi : all_fields()) {
+    if (fi.kind != FieldKind::pool) continue;
+    const PoolIndex ix = pool_index_of(fi.field);
+    const std::string pool = dataset_path(std::string(fi.swift_name));
+    const std::string first = dataset_path(std::string(info(ix.first).swift_name));
+    const std::string count = dataset_path(std::string(info(ix.count).swift_name));
+    const bool has_first = in_file[index(ix.first)], has_count = in_file[index(ix.count)];
+    if (!in_file[index(fi.field)]) {
+      if (has_first || has_count)
+        throw InputError(
+            name, (has_count ? count : first) +
+                      (has_count && has_first ? " and " + first + " need " : " needs ") + pool +
+                      ", which is missing");
+      continue;
+    }
+    if (!has_count) throw InputError(name, pool + " needs " + count + ", which is missing");
+    if (has_first) continue;
+    const auto counts = p.integer(ix.count);
+    const auto firsts = p.integer(ix.first);
+    const hsize_t width = row_width[index(fi.field)];
+    std::int64_t sum = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (counts[i] < 0)
+        throw InputError(name, count + " " + particle_entry(p, i) + " is negative (" +
+                                   std::to_string(counts[i]) + ")");
+      if (width > 0 && static_cast<std::uint64_t>(counts[i]) > width)
+        throw InputError(name, count + " " + particle_entry(p, i) + " is " +
+                                   std::to_string(counts[i]) + ", more than the " +
+                                   std::to_string(width) + " columns of " + pool);
+      firsts[i] = width > 0 ? static_cast<std::int64_t>(i * width) : sum;
+      sum += counts[i];
+    }
+    const auto length = static_cast<std::int64_t>(p.pool(fi.field).size());
+    if (width == 0 && sum != length)
+      throw InputError(name, "without " + first + ", the entries of " + count +
+                                 " must add up to the " + std::to_string(length) + " entries of " +
+                                 pool + "; they add up to " + std::to_string(sum));
+  }
+}
+
 /// /Parameters as (name, value) pairs in the file's order.
 std::vector<std::pair<std::string, std::string>> read_parameter_group(hid_t file) {
   std::vector<std::pair<std::string, std::string>> out;
@@ -427,9 +570,16 @@ Snapshot read_contents(hid_t file, const std::string& name, const ReadOptions& o
   // Coordinates first: they fix N.
   if (!read_field(group, Field::position, s.particles, n, n_known, units, name))
     throw InputError(name, "required dataset /PartType0/Coordinates is missing");
+  std::array<bool, field_count> in_file{};
+  std::array<hsize_t, field_count> row_width{};
+  in_file[index(Field::position)] = true;
   for (const auto& fi : all_fields()) {
     if (fi.field == Field::position) continue;
-    const bool got = read_field(group, fi.field, s.particles, n, n_known, units, name);
+    const bool got =
+        fi.kind == FieldKind::pool
+            ? read_pool(group, fi.field, s.particles, n, row_width[index(fi.field)], units, name)
+            : read_field(group, fi.field, s.particles, n, n_known, units, name);
+    in_file[index(fi.field)] = got;
     if (!got && std::find(options.required.begin(), options.required.end(), fi.field) !=
                     options.required.end()) {
       std::string names = "/PartType0/" + std::string(fi.swift_name);
@@ -437,6 +587,7 @@ Snapshot read_contents(hid_t file, const std::string& name, const ReadOptions& o
       throw InputError(name, "required dataset " + names + " is missing");
     }
   }
+  complete_pools(s.particles, in_file, row_width, name);
   if (options.validate) validate_particles(s.particles, name);
   if (options.check) options.check(s.particles, name);
   return s;
@@ -451,13 +602,59 @@ void check_signature(const std::string& bytes, const std::string& name) {
   throw InputError(name, bytes.empty() ? "is empty, not an HDF5 file" : "is not an HDF5 file");
 }
 
+// A pool's index fields and its referenced entries: counts >= 0, first >= 0, every particle's
+// entries inside the pool, finite, >= 0 and ascending (entries no particle refers to, such as
+// an (N, K) file's padding or a dropped particle's, are not looked at).
+void validate_pool(const Particles& p, Field f, const std::string& where) {
+  const PoolIndex ix = pool_index_of(f);
+  const std::string pool = dataset_path(std::string(info(f).swift_name));
+  const std::string first_name = dataset_path(std::string(info(ix.first).swift_name));
+  const std::string count_name = dataset_path(std::string(info(ix.count).swift_name));
+  for (Field g : {ix.first, ix.count})
+    if (!p.has(g))
+      throw InputError(where, pool + " needs " + dataset_path(std::string(info(g).swift_name)) +
+                                  ", which is missing");
+  const auto first = p.integer(ix.first), count = p.integer(ix.count);
+  const auto values = p.pool(f);
+  const auto length = static_cast<std::int64_t>(values.size());
+  auto text = [](double x) {
+    std::ostringstream s;
+    s.precision(17);
+    s << x;
+    return s.str();
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    auto bad_index = [&](const std::string& dataset, const std::string& what) {
+      throw InputError(where, dataset + " " + particle_entry(p, i) + " " + what);
+    };
+    if (count[i] < 0) bad_index(count_name, "is negative (" + std::to_string(count[i]) + ")");
+    if (first[i] < 0) bad_index(first_name, "is negative (" + std::to_string(first[i]) + ")");
+    if (first[i] > length || count[i] > length - first[i])
+      bad_index(first_name, "is " + std::to_string(first[i]) + " with " + std::to_string(count[i]) +
+                                " flaws (" + count_name + "): beyond the " +
+                                std::to_string(length) + " entries of " + pool);
+    for (std::int64_t k = 0; k < count[i]; ++k) {
+      const auto j = static_cast<std::size_t>(first[i] + k);
+      const double v = values[j];
+      auto bad = [&](const std::string& what) {
+        throw InputError(where, pool + " entry " + std::to_string(j) + " (flaw " +
+                                    std::to_string(k) + " of particle " + std::to_string(i) +
+                                    id_suffix(p, i) + ") " + what);
+      };
+      if (!std::isfinite(v)) bad("is not finite (" + text(v) + ")");
+      if (v < 0) bad("is negative (" + text(v) + ")");
+      if (k > 0 && v < values[j - 1])
+        bad("is " + text(v) + ", below the particle's previous flaw (" + text(values[j - 1]) +
+            "): each particle's thresholds must ascend");
+    }
+  }
+}
 }  // namespace
 
 Particles written_fields(const Particles& particles, const std::vector<Field>& excluded) {
   Particles out = particles;
   for (Field f : particles.fields())
-    if (!info(f).written || std::find(excluded.begin(), excluded.end(), f) != excluded.end())
-      out.release(f);
+    if (!writes_field(particles, f, {}, excluded)) out.release(f);
   return out;
 }
 
@@ -493,6 +690,8 @@ void validate_particles(const Particles& p, const std::string& where) {
     for (std::size_t i = 0; i < n; ++i)
       if (rho[i] < 0) bad_value(Field::density, i, rho[i], "is negative");
   }
+  for (Field f : p.fields())
+    if (info(f).kind == FieldKind::pool) validate_pool(p, f, where);
   if (p.has(Field::particle_id)) {
     const auto ids = p.integer(Field::particle_id);
     std::vector<std::int64_t> sorted(ids.begin(), ids.end());
@@ -567,9 +766,12 @@ std::uint64_t estimated_file_bytes(const Particles& p, const std::vector<Field>&
                                    const std::vector<Field>& excluded) {
   std::uint64_t bytes = 0;
   for (Field f : p.fields()) {
-    if (writes_field(f, extra, excluded))
-      bytes += static_cast<std::uint64_t>(p.size()) * 8u *
-               static_cast<std::uint64_t>(component_count(info(f).kind));
+    if (!writes_field(p, f, extra, excluded)) continue;
+    const FieldKind k = info(f).kind;
+    const std::uint64_t values = k == FieldKind::pool      ? p.pool(f).size()
+                                 : k == FieldKind::integer ? p.size()
+                                                           : p.size() * component_count(k);
+    bytes += 8u * values;  // doubles and int64 (MaterialIDs are int32: an upper estimate)
   }
   return bytes + bytes / 50 + 65'536;
 }

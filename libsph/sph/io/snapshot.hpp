@@ -7,6 +7,11 @@
 // (SmoothingLength, InternalEnergy, Density, ...), converting from the file's /Units to SI.
 // A path of "-" means standard output (write) or standard input (read), through HDF5
 // in-memory file images, so that programs chain in pipelines.
+// A pool field (the flaw thresholds, ActivationThresholds) is a 1D dataset of its own length,
+// written with its index fields NumFlaws and FirstFlawIndices (all three or none), as SWIFT
+// writes them. Read without FirstFlawIndices, it is taken as a ragged array in particle
+// order (first = prefix sums of NumFlaws), or, shaped (N, K), as row i holding particle i's
+// NumFlaws[i] <= K thresholds (first = i K; kept flattened).
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -39,7 +44,8 @@ struct ReadOptions {
   std::vector<Field> required{Field::position,         Field::velocity,        Field::mass,
                               Field::smoothing_length, Field::internal_energy, Field::particle_id};
   /// Check every value (finite, positive masses and smoothing lengths, unique IDs, known
-  /// material IDs). Only for trusted internal round trips may this be switched off.
+  /// material IDs, pools' indices and thresholds). Only for trusted internal round trips may
+  /// this be switched off (a pool's missing index or count dataset is refused regardless).
   bool validate = true;
   /// Checks above the file layer, called with the particles and the file's name after
   /// `validate` (e.g. eos::check_material_ids: the file layer knows no materials).
@@ -79,7 +85,8 @@ Snapshot snapshot_from_bytes(const std::string& bytes, const std::string& name,
                              const ReadOptions& options = {});
 
 /// Check particle values as read_snapshot does (finite, positive masses and smoothing
-/// lengths, unique IDs); `where` names the source in messages.
+/// lengths, unique IDs; each pool's indices inside it and each particle's entries finite,
+/// >= 0 and ascending); `where` names the source in messages.
 void validate_particles(const Particles& particles, const std::string& where);
 
 }  // namespace sph::io

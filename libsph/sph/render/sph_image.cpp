@@ -211,6 +211,12 @@ RenderedMap render_map(const io::Snapshot& snap, const ImageOptions& o, const st
   if (!field_name.empty()) {
     field = field_by_name(field_name);
     if (!field) throw InputError("--field", "unknown field '" + field_name + "'");
+    if (info(*field).kind == FieldKind::pool)
+      throw InputError("--field", "'" + field_name +
+                                      "' holds values per flaw, not one per particle, and "
+                                      "cannot be shown; " +
+                                      std::string(info(pool_index_of(*field).count).swift_name) +
+                                      " can");
     if (!p.has(*field))
       throw InputError(where, "has no /PartType0/" + std::string(info(*field).swift_name));
   }
