@@ -11,6 +11,7 @@
 #include "sph/app/subcommands.hpp"
 #include "sph/core/error.hpp"
 #include "sph/core/format.hpp"
+#include "sph/eos/materials.hpp"
 #include "sph/icgen/body.hpp"
 #include "sph/icgen/profile.hpp"
 #include "sph/icgen/profile_check.hpp"
@@ -22,6 +23,7 @@
 #include "sph/icgen/spin_profile.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/kernels/kernel_type.hpp"
+#include "sph/physics/fracture/seeding.hpp"
 
 namespace {
 
@@ -38,6 +40,8 @@ struct BodyArgs {
   bool relax = false;
   sph::icgen::RelaxOptions relax_options;
   bool quiet = false;
+  bool flaws = false;
+  std::int64_t flaw_seed = 1;
   std::string output, plot;
 };
 
@@ -65,6 +69,11 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
                   "critically damped)")
       ->check(sph::app::positive_number());
   cmd->add_flag("--quiet", a->quiet, "no progress lines while relaxing");
+  cmd->add_flag("--flaws", a->flaws,
+                "seed Weibull flaws (Benz & Asphaug 1995: N ln N per brittle layer) for "
+                "[fracture]: NumFlaws, FirstFlawIndices, ActivationThresholds");
+  cmd->add_option("--flaw-seed", a->flaw_seed, "seed of the flaws (recorded in the file)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--plot", a->plot,
                   "with --relax: draw the shells' density errors, placed and relaxed (PNG)")
       ->check(sph::app::not_standard_output());
@@ -100,6 +109,10 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
       a->relax_options.spin = spin ? &*spin : nullptr;
       relaxed = sph::icgen::relax_body(snap.particles, p, layout, a->relax_options);
     }
+    std::size_t flaws = 0;
+    if (a->flaws)
+      flaws = sph::physics::fracture::seed_flaws_by_material(
+          snap.particles, sph::eos::Materials::with_builtins(), a->flaw_seed, "icgen body --flaws");
     const auto t2 = std::chrono::steady_clock::now();
     const double box = 4.0 * (spin ? spin->equatorial_radius : p.radius);
     snap.header.box_size = {box, box, box};
@@ -132,6 +145,10 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
         {"body:seed", std::to_string(a->seed)},
         {"body:relaxed", relaxed ? "true" : "false"},
     };
+    if (a->flaws)
+      snap.parameters.insert(snap.parameters.end(),
+                             {{"body:flaws", std::to_string(flaws)},
+                              {"body:flaw_seed", std::to_string(a->flaw_seed)}});
     if (spin) {
       std::string eq, po;
       for (std::size_t i = 0; i < spin->layer_equatorial_radii.size(); ++i) {
@@ -178,6 +195,9 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
                   sec(t1 - t0), relaxed ? " and relaxation" : "", sec(t2 - t1), sec(t3 - t2));
     std::cerr << line;
     if (spin) std::cerr << sph::icgen::spin_summary_line(*spin, "icgen: body");
+    if (a->flaws)
+      std::cerr << "icgen: body: " << flaws << " flaws (seed " << a->flaw_seed
+                << "; brittle materials only)\n";
   });
 });
 

@@ -19,6 +19,7 @@
 #include "sph/io/snapshot.hpp"
 #include "sph/scene/scene.hpp"
 #include "support/bitwise.hpp"
+#include "support/reproducible_run.hpp"
 #include "support/temp_dir.hpp"
 
 namespace {
@@ -386,33 +387,9 @@ sph::scene::Scene solid_scene(const sph::test::TempDir& dir, const std::string& 
 
 void expect_reproducible(bool bins) {
   sph::test::TempDir dir;
-  sph::integrator::RunOptions opt;
-  opt.progress = false;
-  const int saved = omp_get_max_threads();
-  omp_set_num_threads(1);
-  const auto one = solid_scene(dir, "one", bins);
-  const auto full = sph::integrator::run_scene(one, two_balls(), opt);
-  omp_set_num_threads(2);
-  const auto two = solid_scene(dir, "two", bins);
-  sph::integrator::run_scene(two, two_balls(), opt);
-  omp_set_num_threads(saved);
-  const auto end1 = sph::icgen::last_snapshot(one.run.output_dir);
-  EXPECT_TRUE(end1.particles.has(Field::deviatoric_stress));
-  expect_same_fields(end1.particles, sph::icgen::last_snapshot(two.run.output_dir).particles,
-                     "1 vs 2 threads");
-  // Stopped half-way with a checkpoint after every step, then resumed.
-  ASSERT_GT(full.steps, 6);
-  auto part = solid_scene(dir, "parts", bins);
-  part.run.checkpoint_every = 1e-9;
-  part.run.max_steps = full.steps / 2;
-  sph::integrator::run_scene(part, two_balls(), opt);
-  part.run.max_steps = 0;
-  sph::integrator::RunOptions ropt = opt;
-  ropt.resume_dir = part.run.output_dir;
-  const auto second = sph::integrator::resume_scene(part, ropt);
-  EXPECT_EQ(second.steps, full.steps);
-  expect_same_fields(end1.particles, sph::icgen::last_snapshot(part.run.output_dir).particles,
-                     "resumed");
+  const auto end = sph::test::expect_thread_and_resume_reproducible(
+      [&](const std::string& name) { return solid_scene(dir, name, bins); }, two_balls());
+  EXPECT_TRUE(end.particles.has(Field::deviatoric_stress));
 }
 
 TEST(StrengthElastic, OneAndTwoThreadsAndAResumeGiveTheSameBits) {

@@ -12,6 +12,8 @@
 #include "sph/core/sfc.hpp"
 #include "sph/kernels/kernel_type.hpp"
 #include "sph/physics/damping/damping.hpp"
+#include "sph/physics/fracture/fracture.hpp"
+#include "sph/physics/fracture/seeding.hpp"
 #include "sph/physics/hydro/equation_of_state.hpp"
 #include "sph/physics/hydro/forces.hpp"
 #include "sph/physics/strength/strength.hpp"
@@ -71,6 +73,7 @@ StepRecipe::StepRecipe(const scene::Scene& scene, Particles& p)
     require(p, physics::strength_fields);
     configure_strength(p);
   }
+  if (scene_.fracture) start_fracture(p);
   if (scene_.self_gravity) {
     require(p, physics::gravity_fields);
     self_gravity_.emplace(*scene_.self_gravity, scene_.hydro, scene_.run.dimension, p, scene_.path);
@@ -92,6 +95,8 @@ void StepRecipe::drop_stale_fields(Particles& p) {
     kept.insert(kept.end(), physics::gravity_fields.begin(), physics::gravity_fields.end());
   if (scene_.strength)
     kept.insert(kept.end(), physics::strength_fields.begin(), physics::strength_fields.end());
+  if (scene_.fracture)
+    kept.insert(kept.end(), physics::fracture_fields.begin(), physics::fracture_fields.end());
   if (continuity()) kept.insert(kept.end(), {Field::density_rate, Field::density_half});
   kept.push_back(Field::smoothing_length);
   kept.push_back(Field::peak_pressure);
@@ -111,6 +116,8 @@ std::vector<Field> StepRecipe::evolved() const {
   if (continuity()) e.push_back(Field::density);
   if (scene_.strength)
     for (Field f : physics::strength_evolved) e.push_back(f);
+  if (scene_.fracture)
+    for (Field f : physics::fracture_evolved) e.push_back(f);
   return e;
 }
 
@@ -129,11 +136,13 @@ void StepRecipe::derivatives(Particles& p, long step, double time, PhaseTimer& t
     {
       auto t = timer.time(Phase::eos);
       physics::update_equation_of_state(p, materials_, scene_.run.track_peak_pressure);
+      if (scene_.fracture) physics::damage_pressure(p);
     }
     {
       auto t = timer.time(Phase::forces);
       forces(p);
       if (scene_.strength) strength(p);
+      if (scene_.fracture) fracture(p);
     }
   } else {
     auto a = p.vec(Field::acceleration);
@@ -281,8 +290,49 @@ void StepRecipe::strength(Particles& p) {
                             scene_.run.dimension, active_, stress_dt_);
 }
 
+void StepRecipe::fracture(Particles& p) {
+  damage_dt_.resize(p.size(), std::numeric_limits<double>::infinity());
+  physics::compute_fracture(p, solids_, *scene_.strength, *scene_.fracture,
+                            kernels::kernel_gamma(scene_.hydro->kernel, scene_.run.dimension),
+                            active_, damage_dt_);
+}
+
+// Flaws from the initial conditions, else drawn now (seeding.hpp); the damage from the
+// initial conditions' D^(1/3), else from their D, else 0.
+void StepRecipe::start_fracture(Particles& p) {
+  const bool had_flaws = p.has(Field::activation_thresholds);
+  const bool had_cuberoot = p.has(Field::damage_cuberoot);
+  const bool had_damage = p.has(Field::damage);
+  const bool had_active = p.has(Field::active_flaw_count);
+  require(p, physics::fracture_fields);
+  if (!had_flaws) {
+    const std::size_t drawn = physics::fracture::seed_flaws_by_material(
+        p, materials_, scene_.fracture->seed, scene_.path + " [fracture]");
+    std::fprintf(stderr,
+                 "sphrun: the initial conditions have no flaws: drew %zu for %zu particles "
+                 "([fracture] seed = %lld)\n",
+                 drawn, p.size(), static_cast<long long>(scene_.fracture->seed));
+  }
+  auto d = p.real(Field::damage_cuberoot);
+  const auto D = std::as_const(p).real(Field::damage);
+  auto n_act = p.integer(Field::active_flaw_count);
+  const auto count = std::as_const(p).integer(Field::flaw_count);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!had_cuberoot) d[i] = had_damage ? std::cbrt(std::clamp(D[i], 0.0, 1.0)) : 0.0;
+    // A damaged IC without its activated-flaw count: as many active as its damage needs.
+    if (!had_active)
+      n_act[i] =
+          static_cast<std::int64_t>(std::ceil(d[i] * d[i] * d[i] * static_cast<double>(count[i])));
+  }
+  physics::limit_damage(p, Field::damage_cuberoot);
+}
+
 void StepRecipe::constrain(Particles& p, std::span<const std::uint8_t> selected,
                            bool closing) const {
+  if (scene_.fracture) {
+    physics::limit_damage(p, Field::damage_cuberoot, selected);
+    physics::limit_damage(p, Field::damage_cuberoot_half, selected);
+  }
   if (!scene_.strength) return;
   physics::limit_stress(p, Field::deviatoric_stress, *scene_.strength, solids_, selected, closing);
   physics::limit_stress(p, Field::deviatoric_stress_half, *scene_.strength, solids_, selected);
@@ -320,6 +370,12 @@ std::pair<double, StepLimit> StepRecipe::time_step(const Particles& p, double fa
     for (std::size_t i = 0; i < stress_dt_.size(); ++i) dt_s = std::min(dt_s, stress_dt_[i]);
     take(dt_s, StepLimit::stress);
   }
+  if (scene_.fracture && !damage_dt_.empty()) {
+    double dt_d = std::numeric_limits<double>::infinity();
+#pragma omp parallel for reduction(min : dt_d) schedule(static)
+    for (std::size_t i = 0; i < damage_dt_.size(); ++i) dt_d = std::min(dt_d, damage_dt_[i]);
+    take(dt_d, StepLimit::damage);
+  }
   take(scene_.run.dt_max, StepLimit::dt_max);
   if (!std::isfinite(dt)) {
     dt = fallback;
@@ -340,6 +396,7 @@ void StepRecipe::particle_time_steps(const Particles& p, std::span<double> out) 
     double dt = std::min(particle_time_step(p, i, crit, hydro), dt_max);
     if (!gravity_steps.empty()) dt = std::min(dt, gravity_steps[i]);
     if (!stress_dt_.empty()) dt = std::min(dt, stress_dt_[i]);
+    if (!damage_dt_.empty()) dt = std::min(dt, damage_dt_[i]);
     out[i] = dt;
   }
 }

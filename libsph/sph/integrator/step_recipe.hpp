@@ -2,7 +2,8 @@
 // The derivatives of one step, stage by stage, each only if the scene names its effect:
 //
 //   sort (Morton, keys once) -> tree (one octree, shared by every stage below)
-//   -> density and h -> EOS -> hydro forces -> self-gravity -> damping
+//   -> density and h -> EOS (damaged tension) -> hydro forces -> strength -> fracture
+//   -> self-gravity -> damping
 //
 // and the global time step from the criteria they leave behind. The recipe owns the step's
 // tree: the SPH loops walk it with their own groups and supports, gravity refreshes its radii
@@ -62,7 +63,8 @@ class StepRecipe {
   std::size_t limiting_particle(const Particles& p) const;
 
   /// After any kick or prediction of `selected` particles (empty: all): the constraints of
-  /// evolved values, i.e. [strength]'s yield limit on S and its half-step copy. `closing`:
+  /// evolved values: [fracture]'s cap on D^(1/3) (which sets D), then [strength]'s yield
+  /// limit on S and its half-step copy. `closing`:
   /// after a step's closing kick, whose S is its result (the plastic strain is counted then).
   void constrain(Particles& p, std::span<const std::uint8_t> selected = {},
                  bool closing = false) const;
@@ -94,6 +96,8 @@ class StepRecipe {
   void gravity(Particles& p, bool relative);
   void strength(Particles& p);
   void configure_strength(const Particles& p);
+  void fracture(Particles& p);
+  void start_fracture(Particles& p);
   bool continuity() const;
   void start_continuity(Particles& p, bool has_density);
   void select_active(const Particles& p, std::optional<std::int64_t> active_at);
@@ -114,6 +118,7 @@ class StepRecipe {
   std::vector<std::uint8_t> active_;  // empty: all active
   physics::SolidMaterials solids_;    // [strength]: the solids among the run's materials
   std::vector<double> stress_dt_;     // [strength]: each particle's stress-change criterion
+  std::vector<double> damage_dt_;     // [fracture]: each particle's damage-growth criterion
 };
 
 }  // namespace sph::integrator

@@ -40,11 +40,12 @@ struct CriterionSteps {
 };
 
 /// What set a step: one of the criteria, or a cap (dt_max, an output or the end time).
-/// `stress`: [strength]'s stress-change criterion (physics/strength/strength.hpp).
-enum class StepLimit { cfl, acceleration, energy, gravity, stress, dt_max, output };
-inline constexpr std::size_t step_limit_count = 7;
+/// `stress`: [strength]'s stress-change criterion (physics/strength/strength.hpp); `damage`:
+/// [fracture]'s damage-growth criterion (physics/fracture/fracture.hpp).
+enum class StepLimit { cfl, acceleration, energy, gravity, stress, damage, dt_max, output };
+inline constexpr std::size_t step_limit_count = 8;
 inline constexpr const char* step_limit_names[step_limit_count] = {
-    "CFL", "acceleration", "energy", "gravity", "stress", "dt_max", "output times"};
+    "CFL", "acceleration", "energy", "gravity", "stress", "damage", "dt_max", "output times"};
 
 CriterionSteps particle_criteria(const Particles& p, std::size_t i, const TimeStepCriteria& c,
                                  bool hydro);

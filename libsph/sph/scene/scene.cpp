@@ -71,6 +71,7 @@ const std::map<std::string, std::vector<std::string>>& schema() {
       {"self_gravity", keys_of<GravityConfig>()},
       {"damping", keys_of<DampingConfig>()},
       {"strength", keys_of<StrengthConfig>()},
+      {"fracture", keys_of<FractureConfig>()},
       {"materials", {}},  // [materials.ID] tables, checked by the EOS registry
   };
   return s;
@@ -331,6 +332,7 @@ std::vector<std::string> Scene::effects() const {
   if (artificial_conductivity) e.push_back("artificial_conductivity");
   if (self_gravity) e.push_back("self_gravity");
   if (strength) e.push_back("strength");
+  if (fracture) e.push_back("fracture");
   if (damping) e.push_back("damping");
   return e;
 }
@@ -432,7 +434,10 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
   optional("self_gravity", s.self_gravity);
   optional("damping", s.damping);
   optional("strength", s.strength);
+  optional("fracture", s.fracture);
   if (s.strength && !s.hydro) throw InputError(name, "[strength] needs [hydro]");
+  if (s.fracture && !s.strength)
+    throw InputError(name, "[fracture] needs [strength] (damage acts on the solids' stress)");
   if (s.artificial_viscosity && !s.hydro)
     throw InputError(name, "[artificial_viscosity] needs [hydro]");
   if (s.artificial_conductivity && !s.hydro)

@@ -14,6 +14,7 @@
 
 #include "sph/eos/materials.hpp"
 #include "sph/physics/damping/config.hpp"
+#include "sph/physics/fracture/config.hpp"
 #include "sph/physics/gravity/config.hpp"
 #include "sph/physics/hydro/config.hpp"
 #include "sph/physics/strength/config.hpp"
@@ -79,6 +80,7 @@ using ArtificialConductivityConfig = physics::ArtificialConductivityConfig;
 using GravityConfig = physics::GravityConfig;
 using DampingConfig = physics::DampingConfig;
 using StrengthConfig = physics::StrengthConfig;
+using FractureConfig = physics::FractureConfig;
 
 struct Scene {
   std::string path;       ///< the scene file (for messages)
@@ -91,6 +93,7 @@ struct Scene {
   std::optional<GravityConfig> self_gravity;
   std::optional<DampingConfig> damping;
   std::optional<StrengthConfig> strength;
+  std::optional<FractureConfig> fracture;
   /// [materials.ID] tables, typed as the EOS registry takes them (numbers or strings).
   std::map<int, eos::MaterialKeys> materials;
   /// Every entry as "section:key" -> value, for the record in snapshots.

@@ -9,6 +9,7 @@
 
 #include "sph/kernels/kernel_dispatch.hpp"
 #include "sph/kernels/kernel_eval.hpp"
+#include "sph/physics/fracture/fracture.hpp"
 #include "sph/physics/hydro/pair_terms.hpp"
 #include "sph/physics/strength/pair_terms.hpp"
 #include "sph/physics/strength/tensor.hpp"
@@ -95,6 +96,14 @@ StrengthStats run(Particles& p, tree::NeighbourSearch& search, const StrengthCon
   if (!stress_dt.empty() && stress_dt.size() != n)
     throw std::invalid_argument("compute_strength: one stress time step per particle");
 
+  // With [fracture], the stress the forces see is the damaged one (fracture.hpp); the factor
+  // is exactly 1 without, so that nothing changes.
+  const std::span<const double> damage =
+      cp.has(Field::damage) ? cp.real(Field::damage) : std::span<const double>{};
+  auto stress_factor = [&](std::size_t i) {
+    return damage.empty() ? 1.0 : stress_damage_factor(cfg.yield_model, damage[i]);
+  };
+
   // Per particle, once: solid or not, the kernel factors, and the artificial stress.
   Scratch& sc_ = scratch();
   std::vector<std::uint8_t>&solid = sc_.solid, &elastic = sc_.elastic;
@@ -113,7 +122,7 @@ StrengthStats run(Particles& p, tree::NeighbourSearch& search, const StrengthCon
     H_inv[i] = 1.0 / (K::gamma * h[i]);
     dW_norm[i] = K::norm * kernels::detail::ipow<K::dim + 1>(H_inv[i]);
     if (art && e.solid) {
-      Eigen::Matrix3d sigma = S.get(i);
+      Eigen::Matrix3d sigma = stress_factor(i) * S.get(i);
       sigma.diagonal().array() -= P[i];
       R[i] = artificial_stress(sigma, rho[i], cfg.artificial_stress);
     }
@@ -223,7 +232,7 @@ StrengthStats run(Particles& p, tree::NeighbourSearch& search, const StrengthCon
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (!solid[i]) continue;
-    const Eigen::Matrix3d S_scaled = (1.0 / (omega[i] * rho[i] * rho[i])) * S.get(i);
+    const Eigen::Matrix3d S_scaled = (stress_factor(i) / (omega[i] * rho[i] * rho[i])) * S.get(i);
     T[i] = S_scaled * C[i];
     const double G = solids[mat[i]].shear_modulus;
     elastic[i] = G > 0 ? 1 : 0;
@@ -382,6 +391,9 @@ void limit_stress(Particles& p, Field stress, const StrengthConfig& config,
   const auto P = std::as_const(p).real(Field::pressure);
   const auto u = std::as_const(p).real(Field::internal_energy);
   const auto mat = std::as_const(p).integer(Field::material_id);
+  // With [fracture]: the Collins yield of damaged rock (its friction branch).
+  const std::span<const double> damage =
+      p.has(Field::damage) ? std::as_const(p).real(Field::damage) : std::span<const double>{};
   const std::size_t n = p.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -393,7 +405,7 @@ void limit_stress(Particles& p, Field stress, const StrengthConfig& config,
     }
     // Collins et al.'s strengths bound sqrt(J2) (iSALE's convention, and SWIFT's and
     // miluphcuda's with their parameter sets): the uniaxial equivalent is sqrt(3) Y.
-    double Y = yield_strength(e, config.yield_model, P[i], u[i], 0.0);
+    double Y = yield_strength(e, config.yield_model, P[i], u[i], damage.empty() ? 0.0 : damage[i]);
     if (config.yield_model == YieldModel::collins) Y *= std::sqrt(3.0);
     if (std::isinf(Y)) continue;
     const Eigen::Matrix3d Si = S.get(i);
