@@ -1,9 +1,12 @@
-// analyze clumps SNAP [--link 1.0] [--absolute-link L] [--format tsv|json] [--write-ids out.h5]
+// analyze clumps SNAP [--link 1.0] [--absolute-link L] [--max-damage D] [--format tsv|json]
+//                [--write-ids out.h5]
 // Friends-of-friends clumps (sph/analysis/clumps.hpp, pair rule in fof.hpp).
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sph/analysis/clumps.hpp"
 #include "sph/app/program.hpp"
@@ -17,7 +20,7 @@ namespace {
 struct Options {
   std::string input, format = "tsv", write_ids;
   double link = 1.0;
-  std::optional<double> absolute;
+  std::optional<double> absolute, max_damage;
   std::size_t min_particles = 2;
 };
 
@@ -35,6 +38,10 @@ sph::app::Subcommand clumps_command("analyze", [](CLI::App& parent) {
                   "smallest clump listed; smaller ones count as unbound mass")
       ->check(sph::app::at_least(1))
       ->capture_default_str();
+  cmd->add_option("--max-damage", o->max_damage,
+                  "fragments of a broken solid: only particles with Damages <= D link (D < 1: "
+                  "fully damaged rubble is no fragment's glue)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--format", o->format, "tsv or json")
       ->check(CLI::IsMember({"tsv", "json"}))
       ->capture_default_str();
@@ -45,11 +52,16 @@ sph::app::Subcommand clumps_command("analyze", [](CLI::App& parent) {
     sph::io::ReadOptions read;
     read.required = {sph::Field::position, sph::Field::mass};
     if (!o->absolute) read.required.push_back(sph::Field::smoothing_length);
+    if (o->max_damage) read.required.push_back(sph::Field::damage);
     sph::io::Snapshot snap = sph::io::read_snapshot(o->input, read);
     sph::analysis::LinkRule rule;
     rule.b = o->link;
     rule.absolute = o->absolute;
-    const auto cat = sph::analysis::find_clumps(snap.particles, rule, o->min_particles);
+    std::vector<std::uint8_t> linkable;
+    if (o->max_damage)
+      for (const double D : std::as_const(snap.particles).real(sph::Field::damage))
+        linkable.push_back(D <= *o->max_damage ? 1 : 0);
+    const auto cat = sph::analysis::find_clumps(snap.particles, rule, o->min_particles, linkable);
     if (!o->write_ids.empty())
       analyze_cli::write_with_ids(o->write_ids, snap, sph::Field::clump_id, cat.clump_id);
     sph::io::write_standard_output(o->format == "json" ? sph::analysis::format_json(cat.table)

@@ -51,7 +51,8 @@ Cloud clustered_cloud(std::size_t n, std::uint64_t seed) {
     }
     const int b = static_cast<int>(i % blobs);
     const double s = 0.05 * (1 + b);
-    c.add(b * 1.2 + s * g(rng), 5 + s * g(rng), 5 + s * g(rng), 0.02 * (1 + b) * (1 + 0.2 * u(rng)));
+    c.add(b * 1.2 + s * g(rng), 5 + s * g(rng), 5 + s * g(rng),
+          0.02 * (1 + b) * (1 + 0.2 * u(rng)));
   }
   return c;
 }
@@ -94,9 +95,9 @@ TEST(AnalysisFof, PairExactlyAtTheLinkingLengthIsNotLinked) {
   // Coordinates and lengths exact in binary: r = 1 exactly.
   Cloud c;
   c.add(0, 0, 0, 1.0);
-  c.add(1, 0, 0, 1.0);    // r = 1 = 1.0 * (1 + 1)/2: not linked (strict)
+  c.add(1, 0, 0, 1.0);  // r = 1 = 1.0 * (1 + 1)/2: not linked (strict)
   c.add(0, 3, 0, 0.5);
-  c.add(0, 3.75, 0, 1.0); // r = 0.75 = (0.5 + 1)/2: not linked
+  c.add(0, 3.75, 0, 1.0);  // r = 0.75 = (0.5 + 1)/2: not linked
   c.add(0, 6, 0, 0.5);
   c.add(0, 6.5, 0, 0.5 + 0x1p-20);  // just inside: linked
   LinkRule rule;
@@ -184,6 +185,33 @@ TEST(AnalysisFof, CatalogueDoesNotDependOnParticleOrder) {
   double mat = 0;
   for (const auto& [id, mm] : a.table.groups.front().material_mass) mat += mm;
   EXPECT_NEAR(mat, a.table.groups.front().mass, 1e-12 * mat);
+}
+
+TEST(AnalysisFof, UnlinkableParticlesSplitAChainIntoFragments) {
+  // A chain of 30 particles 0.9 apart (one clump) with particles 10 and 20 not linkable (fully
+  // damaged, `analyze clumps --max-damage`): three fragments of 10, 9 and 9, the two broken
+  // particles alone, the catalogue's masses still summing to the total.
+  Cloud c;
+  for (int i = 0; i < 30; ++i) c.add(0.9 * i, 0, 0, 1.0);
+  Particles p = to_particles(c);
+  std::vector<std::uint8_t> linkable(30, 1);
+  linkable[10] = linkable[20] = 0;
+  const auto cat = analysis::find_clumps(p, LinkRule{}, 2, linkable);
+  ASSERT_EQ(cat.table.groups.size(), 3u);
+  std::vector<std::size_t> sizes;
+  for (const auto& g : cat.table.groups) sizes.push_back(g.n_particles);
+  std::sort(sizes.begin(), sizes.end());
+  EXPECT_EQ(sizes, (std::vector<std::size_t>{9, 9, 10}));
+  EXPECT_EQ(cat.clump_id[10], 0);
+  EXPECT_EQ(cat.clump_id[20], 0);
+  EXPECT_NE(cat.clump_id[9], cat.clump_id[11]);
+  double listed = 0;
+  for (const auto& g : cat.table.groups) listed += g.mass;
+  EXPECT_DOUBLE_EQ(listed + cat.table.unbound_mass, cat.table.total_mass);
+  // All linkable: the whole chain, as without a mask.
+  const auto whole = analysis::find_clumps(p, LinkRule{}, 2, std::vector<std::uint8_t>(30, 1));
+  ASSERT_EQ(whole.table.groups.size(), 1u);
+  EXPECT_EQ(whole.clump_id, analysis::find_clumps(p, LinkRule{}).clump_id);
 }
 
 }  // namespace

@@ -2,17 +2,47 @@
 
 #include <algorithm>
 #include <numeric>
+#include <stdexcept>
 #include <tuple>
 
 namespace sph::analysis {
 
-ClumpCatalogue find_clumps(const Particles& particles, const LinkRule& rule,
-                           std::size_t min_particles) {
-  const std::size_t n = particles.size();
+namespace {
+
+// Friends-of-friends over the linkable particles only; the others are their own group. Labels
+// stay the smallest member's index: the linkable subset keeps the particles' order.
+std::vector<std::uint32_t> linked_labels(const Particles& particles, const LinkRule& rule,
+                                         std::span<const std::uint8_t> linkable) {
   std::span<const double> h;
   if (particles.has(Field::smoothing_length)) h = particles.real(Field::smoothing_length);
-  const std::vector<std::uint32_t> label =
-      friends_of_friends(particles.vec(Field::position), h, rule);
+  const auto x = particles.vec(Field::position);
+  if (linkable.empty()) return friends_of_friends(x, h, rule);
+  const std::size_t n = particles.size();
+  if (linkable.size() != n)
+    throw std::invalid_argument("find_clumps: one linkable flag per particle");
+  std::vector<std::uint32_t> subset;
+  for (std::size_t i = 0; i < n; ++i)
+    if (linkable[i]) subset.push_back(static_cast<std::uint32_t>(i));
+  std::vector<double> sx(subset.size()), sy(subset.size()), sz(subset.size()), sh;
+  for (std::size_t k = 0; k < subset.size(); ++k) {
+    sx[k] = x.x[subset[k]];
+    sy[k] = x.y[subset[k]];
+    sz[k] = x.z[subset[k]];
+    if (!h.empty()) sh.push_back(h[subset[k]]);
+  }
+  const std::vector<std::uint32_t> sub = friends_of_friends({sx, sy, sz}, sh, rule);
+  std::vector<std::uint32_t> label(n);
+  std::iota(label.begin(), label.end(), std::uint32_t{0});
+  for (std::size_t k = 0; k < subset.size(); ++k) label[subset[k]] = subset[sub[k]];
+  return label;
+}
+
+}  // namespace
+
+ClumpCatalogue find_clumps(const Particles& particles, const LinkRule& rule,
+                           std::size_t min_particles, std::span<const std::uint8_t> linkable) {
+  const std::size_t n = particles.size();
+  const std::vector<std::uint32_t> label = linked_labels(particles, rule, linkable);
 
   // Gather members per label (label = smallest index in the group).
   std::vector<std::uint32_t> count(n, 0);
@@ -44,8 +74,8 @@ ClumpCatalogue find_clumps(const Particles& particles, const LinkRule& rule,
     summary[g] = summarise_group(particles, groups[g]);
     std::int64_t best = INT64_MAX;
     for (std::uint32_t i : groups[g])
-      best = std::min(best, ids ? particles.integer(Field::particle_id)[i]
-                                : static_cast<std::int64_t>(i));
+      best = std::min(
+          best, ids ? particles.integer(Field::particle_id)[i] : static_cast<std::int64_t>(i));
     tiebreak[g] = best;
   }
   std::vector<std::size_t> order(groups.size());
