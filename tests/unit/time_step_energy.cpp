@@ -15,9 +15,9 @@ using namespace sph;
 
 Particles one_particle(double u, double du, double P, double rho) {
   Particles p(1);
-  for (Field f : {Field::smoothing_length, Field::signal_velocity, Field::acceleration,
-                  Field::internal_energy, Field::internal_energy_rate, Field::pressure,
-                  Field::density})
+  for (Field f :
+       {Field::smoothing_length, Field::signal_velocity, Field::acceleration,
+        Field::internal_energy, Field::internal_energy_rate, Field::pressure, Field::density})
     p.require(f);
   p.real(Field::smoothing_length)[0] = 1.0;
   p.real(Field::internal_energy)[0] = u;
@@ -48,6 +48,26 @@ TEST(EnergyTimeStep, IdealGasScaleIsGammaU) {
 TEST(EnergyTimeStep, HeatingSetsNoLimit) {
   const Particles p = one_particle(1.0, +5.0, 1.0, 1.0);
   EXPECT_TRUE(std::isinf(integrator::particle_time_step(p, 0, {}, true)));
+}
+
+}  // namespace
+
+namespace {
+
+TEST(DensityTimeStep, ContinuityDensityChangesByAtMostUChangePerStep) {
+  // d rho/dt = -rho div v: the criterion is u_change rho / |d rho/dt| = u_change / |div v|,
+  // compression or expansion alike; without the continuity density it does not apply.
+  for (const double rate : {-3e3, 5e2}) {
+    sph::Particles p = one_particle(1.0, 0.0, 0.0, 1.5);
+    p.require(sph::Field::density_rate);
+    p.real(sph::Field::density_rate)[0] = rate;
+    sph::integrator::TimeStepCriteria c;
+    EXPECT_TRUE(std::isinf(sph::integrator::particle_criteria(p, 0, c, true).density));
+    c.continuity = true;
+    const double dt = sph::integrator::particle_criteria(p, 0, c, true).density;
+    EXPECT_NEAR(dt, 0.25 * 1.5 / std::abs(rate), 1e-15 * dt);
+    EXPECT_EQ(sph::integrator::particle_time_step(p, 0, c, true), dt);
+  }
 }
 
 }  // namespace

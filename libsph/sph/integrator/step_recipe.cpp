@@ -351,6 +351,7 @@ TimeStepCriteria StepRecipe::criteria(const Particles& p) const {
   // below 0, where u < 0 is allowed (Tillotson).
   crit.u_floor = std::max(0.0, 1e-3 * mass_weighted_mean(p, Field::internal_energy));
   crit.solid_scale = scene_.strength.has_value();
+  crit.continuity = continuity();
   return crit;
 }
 
@@ -363,6 +364,7 @@ std::pair<double, StepLimit> StepRecipe::time_step(const Particles& p, double fa
   };
   take(c.acceleration, StepLimit::acceleration);
   take(c.energy, StepLimit::energy);
+  take(c.density, StepLimit::density);
   if (self_gravity_) take(self_gravity_->time_step(), StepLimit::gravity);
   if (scene_.strength && !stress_dt_.empty()) {
     double dt_s = std::numeric_limits<double>::infinity();

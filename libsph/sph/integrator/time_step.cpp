@@ -45,6 +45,10 @@ CriterionSteps particle_criteria(const Particles& p, std::size_t i, const TimeSt
     // there the scale is the adiabatic one, P/rho.
     dt.energy = c.u_change * (std::max(u, 0.0) + w + c.u_floor) / -du;
   }
+  if (c.continuity) {
+    const double rate = std::abs(p.real(Field::density_rate)[i]);
+    if (rate > 0) dt.density = c.u_change * p.real(Field::density)[i] / rate;
+  }
   return dt;
 }
 
@@ -54,18 +58,19 @@ double particle_time_step(const Particles& p, std::size_t i, const TimeStepCrite
 }
 
 CriterionSteps global_criteria(const Particles& p, const TimeStepCriteria& c, bool hydro) {
-  double cfl = std::numeric_limits<double>::infinity(), acc = cfl, energy = cfl;
+  double cfl = std::numeric_limits<double>::infinity(), acc = cfl, energy = cfl, density = cfl;
   const std::size_t n = p.size();
   if (hydro) {
-#pragma omp parallel for reduction(min : cfl, acc, energy) schedule(static)
+#pragma omp parallel for reduction(min : cfl, acc, energy, density) schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       const CriterionSteps d = particle_criteria(p, i, c, hydro);
       cfl = std::min(cfl, d.cfl);
       acc = std::min(acc, d.acceleration);
       energy = std::min(energy, d.energy);
+      density = std::min(density, d.density);
     }
   }
-  return {cfl, acc, energy};
+  return {cfl, acc, energy, density};
 }
 
 double global_time_step(const Particles& p, const TimeStepCriteria& c, bool hydro) {

@@ -14,6 +14,11 @@
 //                 solid in tension (P < 0) at u ~ 0, whose u changes by -(P/rho) div v and by
 //                 the stress work S:eps_dot/rho, would otherwise have a scale of 0 (a step of 0
 //                 for a body at rest at its reference density, where u = P = 0).
+//   density:      dt_i = u_change rho_i / |d rho_i/dt|  with the continuity density only:
+//                 rho changes by at most that fraction per step. Explicit kicks of
+//                 d rho/dt = -rho div v are stable only for dt |div v| < 2; an impact's
+//                 expanding ejecta (div v ~ 1e3/s against a CFL step of 1e-4 s: their
+//                 sound speed has fallen with their density) were kicked to rho < 0.
 #include <algorithm>
 #include <cstddef>
 #include <limits>
@@ -29,6 +34,7 @@ struct TimeStepCriteria {
   double u_floor = 0;  ///< J/kg
   double kernel_gamma = 1.936492;
   bool solid_scale = false;  ///< [strength]: the energy scale takes |P| and |S| (above)
+  bool continuity = false;   ///< the continuity density: the density criterion applies
 };
 
 /// The three particle criteria apart (infinity where one does not apply).
@@ -36,16 +42,28 @@ struct CriterionSteps {
   double cfl = std::numeric_limits<double>::infinity();
   double acceleration = std::numeric_limits<double>::infinity();
   double energy = std::numeric_limits<double>::infinity();
-  double min() const { return std::min({cfl, acceleration, energy}); }
+  double density = std::numeric_limits<double>::infinity();
+  double min() const { return std::min({cfl, acceleration, energy, density}); }
 };
 
 /// What set a step: one of the criteria, or a cap (dt_max, an output or the end time).
 /// `stress`: [strength]'s stress-change criterion (physics/strength/strength.hpp); `damage`:
 /// [fracture]'s damage-growth criterion (physics/fracture/fracture.hpp).
-enum class StepLimit { cfl, acceleration, energy, gravity, stress, damage, dt_max, output };
-inline constexpr std::size_t step_limit_count = 8;
+enum class StepLimit {
+  cfl,
+  acceleration,
+  energy,
+  density,
+  gravity,
+  stress,
+  damage,
+  dt_max,
+  output
+};
+inline constexpr std::size_t step_limit_count = 9;
 inline constexpr const char* step_limit_names[step_limit_count] = {
-    "CFL", "acceleration", "energy", "gravity", "stress", "damage", "dt_max", "output times"};
+    "CFL",    "acceleration", "energy", "density",     "gravity",
+    "stress", "damage",       "dt_max", "output times"};
 
 CriterionSteps particle_criteria(const Particles& p, std::size_t i, const TimeStepCriteria& c,
                                  bool hydro);

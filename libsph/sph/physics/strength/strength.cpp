@@ -234,7 +234,11 @@ StrengthStats run(Particles& p, tree::NeighbourSearch& search, const StrengthCon
     if (!solid[i]) continue;
     const Eigen::Matrix3d S_scaled = (stress_factor(i) / (omega[i] * rho[i] * rho[i])) * S.get(i);
     T[i] = S_scaled * C[i];
-    const double G = solids[mat[i]].shear_modulus;
+    // The shear stiffness the forces see: with [fracture] and von Mises, (1 - D) G (the
+    // force carries (1 - D) S). Broken rock carries no shear wave: its c_L is c, and an
+    // expanding fragment of rubble (rho -> 0, 4G/(3 rho) -> infinity) does not set the step;
+    // an impact's ejecta at rho = 3e-3 kg/m^3 had c_L = 3200 km/s and took dt to 1e-7 s.
+    const double G = stress_factor(i) * solids[mat[i]].shear_modulus;
     elastic[i] = G > 0 ? 1 : 0;
     c_long[i] = (G > 0 ? gain[i] : 1.0) * longitudinal_sound_speed(c[i], G, rho[i]);
   }
@@ -345,7 +349,10 @@ StrengthStats run(Particles& p, tree::NeighbourSearch& search, const StrengthCon
         const Eigen::Matrix3d L = -rho_i_inv * (L_raw * C[i].transpose());
         const Eigen::Matrix3d rate = jaumann_stress_rate(L, Si, e.shear_modulus);
         dS.set(i, rate);
-        if (!stress_dt.empty()) {
+        if (!stress_dt.empty() && !elastic[i]) {
+          // S does not act (broken, or no shear modulus): its rate need not be resolved.
+          stress_dt[i] = std::numeric_limits<double>::infinity();
+        } else if (!stress_dt.empty()) {
           const double change = rate.norm();
           const double scale =
               Si.norm() +
