@@ -15,21 +15,37 @@
 # friction that also shape the outcome there (Jutzi 2015) are absent too; and the default scan
 # is coarse (2000 target particles, 20-170 in the projectile; results move with resolution,
 # the seed's sec. 5.1).
+# With STRENGTH=1 and a small TARGET_KM (e.g. 0.1: Benz & Asphaug's strength term is 83% of
+# their Q_D* there) the scan is a strength-regime estimate with [strength] and [fracture]
+# (run.sh says how the bodies are made); each run also reports its largest fragment.
 # Knobs (environment):
 #   PARTICLES (2000)             target particles per run (run.sh's knob)
-#   RADII ("9 12 15 18 22")      projectile radii, km (Q/Q_D*(B&A) = 0.25-3.7)
-#   SPEED_KMS (3) ANGLE (45) T_END (600) RELAX_CROSSINGS (5)   passed to run.sh
+#   TARGET_KM (50) STRENGTH (0)  passed to run.sh
+#   RADII ("9 12 15 18 22")      projectile radii, km (Q/Q_D*(B&A) = 0.25-3.7); for another
+#                                TARGET_KM, by default the radii of Q/Q_D*(B&A) = 0.25, 0.5,
+#                                1, 2, 3.7 at SPEED_KMS
+#   SPEED_KMS (3) ANGLE (45) T_END (run.sh's) RELAX_CROSSINGS (5)   passed to run.sh
 #   OUT (./qd_scan_out)          one folder per radius, scan.tsv
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 PARTICLES=${PARTICLES:-2000}
-RADII=${RADII:-"9 12 15 18 22"}
-export SPEED_KMS=${SPEED_KMS:-3} ANGLE=${ANGLE:-45} T_END=${T_END:-600}
+export TARGET_KM=${TARGET_KM:-50} STRENGTH=${STRENGTH:-0}
+export SPEED_KMS=${SPEED_KMS:-3} ANGLE=${ANGLE:-45}
+if [ -n "${T_END:-}" ]; then export T_END; fi  # else run.sh's: 600 s x TARGET_KM / 50
 export RELAX_CROSSINGS=${RELAX_CROSSINGS:-5} PARTICLES
 OUT=${OUT:-$PWD/qd_scan_out}
 mkdir -p "$OUT"
 start=$SECONDS
-QD_BA=$("$here/benz_asphaug.sh" 50)
+QD_BA=$("$here/benz_asphaug.sh" "$TARGET_KM")
+if [ -z "${RADII:-}" ]; then
+  if [ "$TARGET_KM" = 50 ]; then
+    RADII="9 12 15 18 22"
+  else  # Q = (1/2) (r/R)^3 v^2  ->  r = R (2 Q / v^2)^(1/3)
+    RADII=$(awk -v R="$TARGET_KM" -v QD="$QD_BA" -v v="$SPEED_KMS" 'BEGIN {
+      n = split("0.25 0.5 1 2 3.7", k, " ")
+      for (i = 1; i <= n; ++i) printf "%s%.4g", (i > 1 ? " " : ""), R * (2 * k[i] * QD / (v * 1e3) ^ 2) ^ (1 / 3) }')
+  fi
+fi
 table="$OUT/scan.tsv"
 printf "projectile_km\tQ\tQ_over_QD_BA\tM_lr_over_M_tot\twall_s\n" > "$table"
 for r in $RADII; do
@@ -48,9 +64,11 @@ for r in $RADII; do
   awk -v r="$r" -v Q="$Q" -v QD="$QD_BA" -v f="$f" -v w="$((SECONDS - t0))" \
     'BEGIN { printf "%s\t%.4g\t%.3f\t%.4f\t%d\n", r, Q, Q / QD, f, w }' >> "$table"
   echo "qd-scan: $r km: Q = $Q J/kg, M_lr/M_tot = $f ($((SECONDS - t0)) s)" >&2
+  grep "largest fragment" "$log" >&2 || true
 done
 cat "$table"
-sort -t $'\t' -k2,2g <(tail -n +2 "$table") | awk -F'\t' -v QD="$QD_BA" -v secs="$((SECONDS - start))" '
+sort -t $'\t' -k2,2g <(tail -n +2 "$table") | awk -F'\t' -v QD="$QD_BA" -v R="$TARGET_KM" \
+  -v solid="$STRENGTH" -v secs="$((SECONDS - start))" '
   { Q[NR] = $2; f[NR] = $4; n = NR }
   END {
     interp = ""
@@ -62,7 +80,7 @@ sort -t $'\t' -k2,2g <(tail -n +2 "$table") | awk -F'\t' -v QD="$QD_BA" -v secs=
     sqf = 0; sqq = 0; used = 0
     for (i = 1; i <= n; ++i)
       if (f[i] >= 0.1) { sqf += Q[i] * (1 - f[i]); sqq += Q[i] * Q[i]; ++used }
-    printf "qd-scan: Benz & Asphaug (1999) basalt, 3 km/s, R = 50 km: Q_D* = %.3g J/kg\n", QD
+    printf "qd-scan: Benz & Asphaug (1999) basalt, 3 km/s, R = %s km: Q_D* = %.3g J/kg\n", R, QD
     if (interp != "")
       printf "qd-scan: Q_D* (interpolated to M_lr/M_tot = 0.5, linear in log Q) = %.3g J/kg = %.2f x Benz & Asphaug\n", interp, interp / QD
     else
@@ -71,5 +89,8 @@ sort -t $'\t' -k2,2g <(tail -n +2 "$table") | awk -F'\t' -v QD="$QD_BA" -v secs=
       printf "qd-scan: Q_D* (Leinhardt & Stewart 2012 law fitted to %d runs with M_lr/M_tot >= 0.1) = %.3g J/kg = %.2f x Benz & Asphaug\n", used, sqq / (2 * sqf), sqq / (2 * sqf) / QD
     else
       printf "qd-scan: no run in the linear regime (M_lr/M_tot >= 0.1 and < 1) to fit\n"
-    printf "qd-scan: hydrodynamics without strength or fracture: a gravity-regime estimate; %d runs in %d s\n", n, secs
+    if (solid == 1)
+      printf "qd-scan: with [strength] and [fracture]; %d runs in %d s\n", n, secs
+    else
+      printf "qd-scan: hydrodynamics without strength or fracture: a gravity-regime estimate; %d runs in %d s\n", n, secs
   }'
