@@ -45,6 +45,11 @@ settle() {  # radius_km -> how each body is made ready: relaxed (fluid) or flawe
 }
 scene="$here/scene.toml"
 solid=()
+outputs=()  # the scene's snapshot and checkpoint intervals are the 50 km target's
+if [ "$TARGET_KM" != 50 ]; then
+  outputs=(--set "run.snapshot_every=$(awk -v t="$T_END" 'BEGIN { printf "%.6g", t / 10 }')"
+           --set "run.checkpoint_every=$T_END")
+fi
 if [ "$STRENGTH" = 1 ]; then
   scene="$OUT/scene.toml"
   { cat "$here/scene.toml"; printf '\n[strength]\n\n[fracture]\n'; } > "$scene"
@@ -64,8 +69,7 @@ m_p=$(mass_of "$OUT/projectile.log")
 "$ICGEN" impact --target "$OUT/target.h5" --impactor "$OUT/projectile.h5" --speed "$SPEED_KMS" \
   --speed-unit kms --angle "$ANGLE" --separation 1.5 -o - |
   "$SPHRUN" "$scene" --ic - --out "$OUT/run" --overwrite --set "run.t_end=$T_END" \
-    --set "run.snapshot_every=$(awk -v t="$T_END" 'BEGIN { printf "%.6g", t / 10 }')" \
-    --set "run.checkpoint_every=$T_END" "${solid[@]}"
+    "${outputs[@]}" "${solid[@]}"
 last=$(ls "$OUT"/run/snapshot_*.h5 | sort | tail -n 1)
 "$ANALYZE" remnants "$last" | tee "$OUT/remnants.tsv"
 if [ "$STRENGTH" = 1 ]; then
