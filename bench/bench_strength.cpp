@@ -6,7 +6,10 @@
 // work, velocity gradient and stress rate), each timed alone (the fastest of `steps` calls),
 // plus the yield limit (physics::limit_stress). Printed per size: CPU seconds and
 // particle-updates per CPU second of each, and the strength stage's cost relative to the
-// hydro forces. CPU time (all threads) as bench_hydro; run with OMP_WAIT_POLICY=passive.
+// hydro forces. Then [fracture]: drawing the flaws (seeding.hpp, once per run), the fracture
+// stage (physics::compute_fracture: strain, activation, damage rate per particle) and the
+// damage cap (physics::limit_damage), under a tension that activates flaws.
+// CPU time (all threads) as bench_hydro; run with OMP_WAIT_POLICY=passive.
 // Usage: bench_strength [max_n [steps]]   (default 1000000 3)
 #include <omp.h>
 
@@ -24,6 +27,8 @@
 #include "sph/core/sfc.hpp"
 #include "sph/eos/materials.hpp"
 #include "sph/icgen/lattice.hpp"
+#include "sph/physics/fracture/fracture.hpp"
+#include "sph/physics/fracture/seeding.hpp"
 #include "sph/physics/hydro/density.hpp"
 #include "sph/physics/hydro/equation_of_state.hpp"
 #include "sph/physics/hydro/forces.hpp"
@@ -63,12 +68,26 @@ Particles basalt_ball(std::size_t target) {
   for (const auto& q : sph::icgen::fcc_lattice(ls))
     if (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] <= 1.0) pts.push_back(q);
   Particles p(pts.size());
-  for (Field f : {Field::position, Field::velocity, Field::mass, Field::smoothing_length,
-                  Field::internal_energy, Field::material_id, Field::density, Field::pressure,
-                  Field::sound_speed, Field::grad_h, Field::velocity_divergence,
-                  Field::velocity_curl, Field::neighbour_count, Field::acceleration,
-                  Field::internal_energy_rate, Field::signal_velocity, Field::deviatoric_stress,
-                  Field::deviatoric_stress_rate, Field::density_rate})
+  for (Field f : {Field::position,
+                  Field::velocity,
+                  Field::mass,
+                  Field::smoothing_length,
+                  Field::internal_energy,
+                  Field::material_id,
+                  Field::density,
+                  Field::pressure,
+                  Field::sound_speed,
+                  Field::grad_h,
+                  Field::velocity_divergence,
+                  Field::velocity_curl,
+                  Field::neighbour_count,
+                  Field::acceleration,
+                  Field::internal_energy_rate,
+                  Field::signal_velocity,
+                  Field::deviatoric_stress,
+                  Field::deviatoric_stress_rate,
+                  Field::density_rate,
+                  Field::particle_id})
     p.require(f);
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -82,6 +101,7 @@ Particles basalt_ball(std::size_t target) {
     p.real(Field::density)[i] = 2700;
     p.real(Field::smoothing_length)[i] = 1.487 * std::cbrt(m / 2700);
     p.integer(Field::material_id)[i] = 103;
+    p.integer(Field::particle_id)[i] = static_cast<std::int64_t>(i + 1);
     for (int c = 0; c < 6; ++c) p.component(Field::deviatoric_stress, c)[i] = 1e6 * u(rng);
   }
   sph::sort_by_morton(p);
@@ -123,5 +143,20 @@ int main(int argc, char** argv) {
         "strength / forces = %.2f\n",
         N, t_density, N / t_density, t_forces, N / t_forces, t_strength, N / t_strength,
         static_cast<double>(st.pairs) / N, st.uncorrected, t_yield, t_strength / t_forces);
+    for (Field f : physics::fracture_fields) p.require(f);
+    std::size_t flaws = 0;
+    const double t0 = cpu();
+    flaws = physics::fracture::seed_flaws_by_material(p, mats, 1, "bench");
+    const double t_seed = cpu() - t0;
+    for (double& P : p.real(Field::pressure)) P = -2e7;  // eps ~ 4e-4: most flaws active
+    const physics::FractureConfig fcfg;
+    physics::FractureStats fs;
+    const double t_fracture = fastest(
+        steps, [&] { fs = physics::compute_fracture(p, solids, cfg, fcfg, 1.936492, {}, dt); });
+    const double t_cap = fastest(steps, [&] { physics::limit_damage(p, Field::damage_cuberoot); });
+    std::printf(
+        "N = %.0f: fracture: %zu flaws drawn in %.3f s; stage %.4f s (%.3g /s, %zu damaging), "
+        "damage cap %.4f s; stage / forces = %.3f\n",
+        N, flaws, t_seed, t_fracture, N / t_fracture, fs.damaging, t_cap, t_fracture / t_forces);
   }
 }
