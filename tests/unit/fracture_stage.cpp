@@ -216,7 +216,8 @@ TEST(FractureSeeding, BrittleMaterialsOnlyPerMaterialTotals) {
   EXPECT_EQ(flawed, total);
   EXPECT_EQ(p.pool(Field::activation_thresholds).size(), total);
   // ceil(N ln N) draws plus one per particle they left bare (fracture_flaws.cpp: <= +20).
-  const auto draws = static_cast<std::size_t>(std::ceil(basalt * std::log(double(basalt))));
+  const auto N = static_cast<double>(basalt);
+  const auto draws = static_cast<std::size_t>(std::ceil(N * std::log(N)));
   EXPECT_GE(total, draws);
   EXPECT_LE(total, draws + 20);
 }
