@@ -349,8 +349,8 @@ StrengthStats run(Particles& p, tree::NeighbourSearch& search, const StrengthCon
         const Eigen::Matrix3d L = -rho_i_inv * (L_raw * C[i].transpose());
         const Eigen::Matrix3d rate = jaumann_stress_rate(L, Si, e.shear_modulus);
         dS.set(i, rate);
-        if (!stress_dt.empty() && !elastic[i]) {
-          // S does not act (broken, or no shear modulus): its rate need not be resolved.
+        if (!stress_dt.empty() && stress_factor(i) == 0) {
+          // S does not act (fully broken rock under von Mises): its rate need not be resolved.
           stress_dt[i] = std::numeric_limits<double>::infinity();
         } else if (!stress_dt.empty()) {
           const double change = rate.norm();
