@@ -34,6 +34,7 @@
 #include "sph/integrator/simulation.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/scene/scene.hpp"
+#include "support/basalt_body.hpp"
 
 namespace {
 
@@ -65,22 +66,9 @@ PlateRun run_plate(std::size_t across, double periods, double artificial_stress)
   const double dx = kH / static_cast<double>(across);
   const auto nx = static_cast<std::size_t>(std::lround(kL / dx));
   const auto pts = sph::icgen::cubic_lattice({{0, 0, 0}, {nx, across, 0}, dx});
-  sph::io::Snapshot ic;
-  auto& p = ic.particles;
-  p.resize(pts.size());
-  for (Field f : {Field::position, Field::velocity, Field::mass, Field::smoothing_length,
-                  Field::internal_energy, Field::material_id, Field::particle_id, Field::density})
-    p.require(f);
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    for (int c = 0; c < 3; ++c) p.vec(Field::position)[c][i] = pts[i][static_cast<std::size_t>(c)];
-    p.vec(Field::velocity).y[i] = kV0 * mode(pts[i][0]);
-    p.real(Field::mass)[i] = kRho0 * dx * dx;
-    p.real(Field::density)[i] = kRho0;
-    p.real(Field::smoothing_length)[i] = 1.5 * dx;
-    p.integer(Field::material_id)[i] = 103;
-    p.integer(Field::particle_id)[i] = static_cast<std::int64_t>(i + 1);
-  }
-  ic.header.dimension = 2;
+  sph::io::Snapshot ic = sph::test::basalt_body(pts, 1 / (dx * dx), 1.5, 2, kRho0);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    ic.particles.vec(Field::velocity).y[i] = kV0 * mode(pts[i][0]);
   const double T = thin_plate_period();
   char text[512];
   std::snprintf(

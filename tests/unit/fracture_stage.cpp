@@ -15,6 +15,7 @@
 #include <numeric>
 #include <vector>
 
+#include "sph/core/error.hpp"
 #include "sph/eos/materials.hpp"
 #include "sph/physics/fracture/damage.hpp"
 #include "sph/physics/fracture/fracture.hpp"
@@ -246,6 +247,23 @@ TEST(FractureSeeding, MissingDensityFallsBackToTheReferenceDensity) {
   phys::fracture::seed_flaws_by_material(a, materials, 1, "test");
   phys::fracture::seed_flaws_by_material(b, materials, 1, "test");
   EXPECT_EQ(flaws_by_id(a), flaws_by_id(b));
+}
+
+TEST(FractureSeeding, OneWeibullConstantWithoutTheOtherIsRefused) {
+  auto materials = sph::eos::Materials::with_builtins();
+  sph::eos::Material basalt = materials.material(kBasalt);
+  basalt.solid.weibull_m = sph::eos::SolidParams::unset;
+  materials.add(basalt);
+  Particles p = mixed_body(50);
+  try {
+    phys::fracture::seed_flaws_by_material(p, materials, 1, "scene.toml [fracture]");
+    FAIL() << "a solid with weibull_k but no weibull_m was seeded";
+  } catch (const sph::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("scene.toml [fracture]"), std::string::npos) << m;
+    EXPECT_NE(m.find("material 103"), std::string::npos) << m;
+    EXPECT_NE(m.find("no weibull_m"), std::string::npos) << m;
+  }
 }
 
 }  // namespace

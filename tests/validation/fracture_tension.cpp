@@ -30,6 +30,7 @@
 #include "sph/physics/fracture/config.hpp"
 #include "sph/physics/fracture/damage.hpp"
 #include "sph/scene/scene.hpp"
+#include "support/basalt_body.hpp"
 #include "support/reproducible_run.hpp"
 #include "support/temp_dir.hpp"
 
@@ -48,21 +49,8 @@ constexpr double kBreak = 1e-3;
 
 sph::io::Snapshot block(double stretch = kStretch) {
   const auto pts = sph::icgen::cubic_lattice({{0, 0, 0}, {kCells, kCells, kCells}, kDx});
-  sph::io::Snapshot s;
-  auto& p = s.particles;
-  p.resize(pts.size());
-  for (Field f : {Field::position, Field::velocity, Field::mass, Field::smoothing_length,
-                  Field::internal_energy, Field::material_id, Field::particle_id, Field::density})
-    p.require(f);
-  const double rho = kRho0 * (1 - stretch);
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    for (int c = 0; c < 3; ++c) p.vec(Field::position)[c][i] = pts[i][static_cast<std::size_t>(c)];
-    p.real(Field::mass)[i] = rho * kDx * kDx * kDx;
-    p.real(Field::density)[i] = rho;
-    p.real(Field::smoothing_length)[i] = 1.487 * kDx;
-    p.integer(Field::material_id)[i] = 103;  // basalt
-    p.integer(Field::particle_id)[i] = static_cast<std::int64_t>(i + 1);
-  }
+  sph::io::Snapshot s =
+      sph::test::basalt_body(pts, 1 / (kDx * kDx * kDx), 1.487, 3, kRho0 * (1 - stretch));
   s.header.periodic = true;
   s.header.box_size = {kSide, kSide, kSide};
   return s;
@@ -174,8 +162,33 @@ TEST(FractureTension, BeyondTheStrongestFlawEverythingBreaksAndHoldsNoTension) {
   // Every flaw active: each particle's D^(1/3) reaches 1 within H / (0.4 c_L) = 1.6e-4 s
   // (one flaw; faster with more); then P = 0 (tension gone, no compression made) and S = 0
   // in the force: the block is rubble at rest.
-  const auto out = run(scene_text(4e-4, 2e-4, false), kBreak);
+  const auto out = run(scene_text(4e-4, 2e-5, false), kBreak);
   check_damage_cap(out);
+  // Energy: damage changes the pressure that the momentum and the energy equation share, so
+  // E = sum m (v^2/2 + u) must hold to the leapfrog's error while the tension is released;
+  // measured against the largest kinetic energy the release makes.
+  auto energy = [](const sph::Particles& q, bool kinetic_only) {
+    const auto v = q.vec(Field::velocity);
+    double E = 0;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const double v2 = v.x[i] * v.x[i] + v.y[i] * v.y[i] + v.z[i] * v.z[i];
+      E += q.real(Field::mass)[i] *
+           (0.5 * v2 + (kinetic_only ? 0.0 : q.real(Field::internal_energy)[i]));
+    }
+    return E;
+  };
+  double worst_dE = 0, peak_kinetic = 0;
+  const double E0 = energy(out.front().particles, false);
+  for (const auto& s : out) {
+    worst_dE = std::max(worst_dE, std::abs(energy(s.particles, false) - E0));
+    peak_kinetic = std::max(peak_kinetic, energy(s.particles, true));
+  }
+  std::printf("energy: worst |E - E0| %.3g J against a peak kinetic energy of %.3g J\n", worst_dE,
+              peak_kinetic);
+  // Measured 1.7e-3 of it (0.24 J of 143 J); a damage step that made or destroyed energy,
+  // as a floor would, would be of the order of the released elastic energy, i.e. of the
+  // kinetic energy itself.
+  EXPECT_LT(worst_dE, 1e-2 * peak_kinetic);
   const auto& p = out.back().particles;
   double worst_P = 0, fastest = 0;
   std::size_t broken = 0;

@@ -18,6 +18,7 @@
 #include "sph/integrator/simulation.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/scene/scene.hpp"
+#include "support/basalt_body.hpp"
 #include "support/bitwise.hpp"
 #include "support/reproducible_run.hpp"
 #include "support/temp_dir.hpp"
@@ -32,26 +33,7 @@ const double kC = std::sqrt(kA / kRho0);
 const double kCL = std::sqrt(kC * kC + 4 * kG / (3 * kRho0));
 const double kCS = std::sqrt(kG / kRho0);
 
-// Basalt particles (ID 103) at rest at rho0 and u = 0 (P = 0), of mass rho0 / n.
-sph::io::Snapshot basalt_body(const Points& pts, double number_density, double eta, int dim) {
-  sph::io::Snapshot s;
-  auto& p = s.particles;
-  p.resize(pts.size());
-  for (Field f : {Field::position, Field::velocity, Field::mass, Field::smoothing_length,
-                  Field::internal_energy, Field::material_id, Field::particle_id, Field::density})
-    p.require(f);
-  const double h = eta * std::pow(1.0 / number_density, 1.0 / dim);
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    for (int c = 0; c < 3; ++c) p.vec(Field::position)[c][i] = pts[i][static_cast<std::size_t>(c)];
-    p.real(Field::mass)[i] = kRho0 / number_density;
-    p.real(Field::density)[i] = kRho0;  // the continuity estimate starts here
-    p.real(Field::smoothing_length)[i] = h;
-    p.integer(Field::material_id)[i] = 103;
-    p.integer(Field::particle_id)[i] = static_cast<std::int64_t>(i + 1);
-  }
-  s.header.dimension = dim;
-  return s;
-}
+using sph::test::basalt_body;
 
 std::string num(double x) {
   char b[32];

@@ -29,7 +29,8 @@ std::size_t seed_flaws_by_material(Particles& p, const eos::Materials& materials
   const auto mat = std::as_const(p).integer(Field::material_id);
   const auto id = std::as_const(p).integer(Field::particle_id);
   const auto mass = std::as_const(p).real(Field::mass);
-  const bool has_rho = p.has(Field::density);
+  const std::span<const double> density =
+      p.has(Field::density) ? std::as_const(p).real(Field::density) : std::span<const double>{};
   auto count = p.integer(Field::flaw_count);
   auto first = p.integer(Field::first_flaw_index);
   std::fill(count.begin(), count.end(), 0);
@@ -48,15 +49,19 @@ std::size_t seed_flaws_by_material(Particles& p, const eos::Materials& materials
     const std::int64_t material_id = mat[order[lo]];
     const eos::SolidParams s =
         materials.has(material_id) ? materials.material(material_id).solid : eos::SolidParams{};
-    const bool brittle = s.is_solid() && std::isfinite(s.weibull_k) && std::isfinite(s.weibull_m);
+    const bool has_k = std::isfinite(s.weibull_k), has_m = std::isfinite(s.weibull_m);
+    if (s.is_solid() && has_k != has_m)
+      throw InputError(where, "material " + std::to_string(material_id) + " (" +
+                                  materials.material(material_id).name + ") has weibull_" +
+                                  (has_k ? "k" : "m") + " but no weibull_" + (has_k ? "m" : "k") +
+                                  ": its flaws need both");
+    const bool brittle = s.is_solid() && has_k && has_m;
     if (brittle) {
       const double rho_ref = materials.material(material_id).rho_ref;
       std::vector<double> volume(hi - lo);
       for (std::size_t k = lo; k < hi; ++k) {
         const std::size_t i = order[k];
-        const double rho = has_rho && std::as_const(p).real(Field::density)[i] > 0
-                               ? std::as_const(p).real(Field::density)[i]
-                               : rho_ref;
+        const double rho = !density.empty() && density[i] > 0 ? density[i] : rho_ref;
         if (!(rho > 0) || !std::isfinite(rho))
           throw InputError(where, "particle " + std::to_string(id[i]) + " (material " +
                                       std::to_string(material_id) +

@@ -21,7 +21,7 @@ std::uint64_t material_seed(std::int64_t seed, std::int64_t material_id);
 /// each brittle material, in ascending particle ID, with volumes m_i / rho_i (the density
 /// field where allocated and positive, else the material's reference density), seeded with
 /// material_seed(seed, id). Returns the number of flaws drawn. InputError (naming `where`)
-/// when a volume cannot be formed.
+/// when a volume cannot be formed or a solid has one Weibull constant without the other.
 std::size_t seed_flaws_by_material(Particles& p, const eos::Materials& materials, std::int64_t seed,
                                    const std::string& where);
 
