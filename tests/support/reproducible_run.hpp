@@ -16,8 +16,9 @@
 namespace sph::test {
 
 /// `make(name)` gives the scene writing into a folder of that name (fresh each call); `ic` its
-/// initial conditions. Returns the uninterrupted one-thread run's last snapshot, for the
-/// caller to check that the comparison covered what it means to test.
+/// initial conditions. The last snapshots are compared whole: time, fields and bytes. Returns the
+/// uninterrupted one-thread run's last snapshot, for the caller to check that the comparison
+/// covered what it means to test.
 template <class MakeScene>
 io::Snapshot expect_thread_and_resume_reproducible(MakeScene make, const io::Snapshot& ic) {
   integrator::RunOptions opt;
@@ -31,8 +32,7 @@ io::Snapshot expect_thread_and_resume_reproducible(MakeScene make, const io::Sna
   integrator::run_scene(two, ic, opt);
   omp_set_num_threads(saved);
   io::Snapshot end1 = icgen::last_snapshot(one.run.output_dir);
-  expect_same_bits(end1.particles, icgen::last_snapshot(two.run.output_dir).particles,
-                   "1 vs 2 threads");
+  expect_same_bits(end1, icgen::last_snapshot(two.run.output_dir), "1 vs 2 threads");
   EXPECT_GT(full.steps, 6) << "too short a run to stop half-way";
   scene::Scene part = make("parts");
   part.run.checkpoint_every = 1e-9;
@@ -43,7 +43,7 @@ io::Snapshot expect_thread_and_resume_reproducible(MakeScene make, const io::Sna
   ropt.resume_dir = part.run.output_dir;
   const auto second = integrator::resume_scene(part, ropt);
   EXPECT_EQ(second.steps, full.steps);
-  expect_same_bits(end1.particles, icgen::last_snapshot(part.run.output_dir).particles, "resumed");
+  expect_same_bits(end1, icgen::last_snapshot(part.run.output_dir), "resumed");
   return end1;
 }
 

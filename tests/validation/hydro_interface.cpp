@@ -39,7 +39,6 @@
 //    start from the density field, which checkpoints hold), as
 //    tests/validation/hydro_reproducibility.cpp checks for the standard estimate.
 #include <gtest/gtest.h>
-#include <omp.h>
 
 #include <cmath>
 #include <cstdio>
@@ -59,7 +58,7 @@
 #include "sph/physics/hydro/density.hpp"
 #include "sph/physics/hydro/forces.hpp"
 #include "sph/scene/scene.hpp"
-#include "support/bitwise.hpp"
+#include "support/reproducible_run.hpp"
 #include "support/stability_checks.hpp"
 #include "support/temp_dir.hpp"
 
@@ -448,10 +447,6 @@ TEST(HydroInterface, ConservesMomentumAndEnergy) {
   EXPECT_LT(i1, 2 * s1);
 }
 
-void expect_identical(const io::Snapshot& a, const io::Snapshot& b) {
-  sph::test::expect_same_bits(a, b);
-}
-
 TEST(HydroInterface, Reproducible) {
   test::TempDir dir;
   auto scene_in = [&](const std::string& out) {
@@ -465,29 +460,7 @@ TEST(HydroInterface, Reproducible) {
   ic.particles = make_slab(900, 901, false, 0.1, 9);
   ic.header.box_size = {kLx, kLy, kLy};
   ic.header.dimension = 3;
-  integrator::RunOptions opt;
-  opt.progress = false;
-  const int saved = omp_get_max_threads();
-  omp_set_num_threads(1);
-  const scene::Scene one = scene_in("one");
-  const integrator::RunSummary full = integrator::run_scene(one, ic, opt);
-  omp_set_num_threads(2);
-  const scene::Scene two = scene_in("two");
-  integrator::run_scene(two, ic, opt);
-  expect_identical(icgen::last_snapshot(one.run.output_dir),
-                   icgen::last_snapshot(two.run.output_dir));
-  // Stopped half-way (a checkpoint after every step), then resumed.
-  scene::Scene part = scene_in("parts");
-  part.run.checkpoint_every = 1e-9;
-  part.run.max_steps = full.steps / 2;
-  integrator::run_scene(part, ic, opt);
-  part.run.max_steps = 0;
-  integrator::RunOptions ropt = opt;
-  ropt.resume_dir = part.run.output_dir;
-  EXPECT_EQ(integrator::resume_scene(part, ropt).steps, full.steps);
-  omp_set_num_threads(saved);
-  expect_identical(icgen::last_snapshot(one.run.output_dir),
-                   icgen::last_snapshot(part.run.output_dir));
+  test::expect_thread_and_resume_reproducible(scene_in, ic);
 }
 
 }  // namespace

@@ -32,6 +32,14 @@ void require(Particles& p, const std::array<Field, N>& fields) {
   for (Field f : fields) p.require(f);
 }
 
+// The smallest entry (infinity for none): an exact reduction, the same on any thread count.
+double smallest(const std::vector<double>& steps) {
+  double dt = std::numeric_limits<double>::infinity();
+#pragma omp parallel for reduction(min : dt) schedule(static)
+  for (std::size_t i = 0; i < steps.size(); ++i) dt = std::min(dt, steps[i]);
+  return dt;
+}
+
 eos::Materials configure_materials(const scene::Scene& scene, const Particles& p) {
   eos::Materials materials = eos::Materials::with_builtins();
   for (const auto& [id, keys] : scene.materials)
@@ -366,18 +374,8 @@ std::pair<double, StepLimit> StepRecipe::time_step(const Particles& p, double fa
   take(c.energy, StepLimit::energy);
   take(c.density, StepLimit::density);
   if (self_gravity_) take(self_gravity_->time_step(), StepLimit::gravity);
-  if (scene_.strength && !stress_dt_.empty()) {
-    double dt_s = std::numeric_limits<double>::infinity();
-#pragma omp parallel for reduction(min : dt_s) schedule(static)
-    for (std::size_t i = 0; i < stress_dt_.size(); ++i) dt_s = std::min(dt_s, stress_dt_[i]);
-    take(dt_s, StepLimit::stress);
-  }
-  if (scene_.fracture && !damage_dt_.empty()) {
-    double dt_d = std::numeric_limits<double>::infinity();
-#pragma omp parallel for reduction(min : dt_d) schedule(static)
-    for (std::size_t i = 0; i < damage_dt_.size(); ++i) dt_d = std::min(dt_d, damage_dt_[i]);
-    take(dt_d, StepLimit::damage);
-  }
+  if (scene_.strength) take(smallest(stress_dt_), StepLimit::stress);
+  if (scene_.fracture) take(smallest(damage_dt_), StepLimit::damage);
   take(scene_.run.dt_max, StepLimit::dt_max);
   if (!std::isfinite(dt)) {
     dt = fallback;

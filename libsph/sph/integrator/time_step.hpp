@@ -37,7 +37,7 @@ struct TimeStepCriteria {
   bool continuity = false;   ///< the continuity density: the density criterion applies
 };
 
-/// The three particle criteria apart (infinity where one does not apply).
+/// The particle criteria apart (infinity where one does not apply).
 struct CriterionSteps {
   double cfl = std::numeric_limits<double>::infinity();
   double acceleration = std::numeric_limits<double>::infinity();

@@ -13,6 +13,7 @@
 
 #include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
+#include "sph/core/format.hpp"
 #include "sph/io/atomic_file.hpp"
 #include "sph/io/disk_space.hpp"
 #include "sph/io/hdf5_handle.hpp"
@@ -617,12 +618,6 @@ void validate_pool(const Particles& p, Field f, const std::string& where) {
   const auto first = p.integer(ix.first), count = p.integer(ix.count);
   const auto values = p.pool(f);
   const auto length = static_cast<std::int64_t>(values.size());
-  auto text = [](double x) {
-    std::ostringstream s;
-    s.precision(17);
-    s << x;
-    return s.str();
-  };
   for (std::size_t i = 0; i < p.size(); ++i) {
     auto bad_index = [&](const std::string& dataset, const std::string& what) {
       throw InputError(where, dataset + " " + particle_entry(p, i) + " " + what);
@@ -641,11 +636,11 @@ void validate_pool(const Particles& p, Field f, const std::string& where) {
                                     std::to_string(k) + " of particle " + std::to_string(i) +
                                     id_suffix(p, i) + ") " + what);
       };
-      if (!std::isfinite(v)) bad("is not finite (" + text(v) + ")");
-      if (v < 0) bad("is negative (" + text(v) + ")");
+      if (!std::isfinite(v)) bad("is not finite (" + format_number(v, 17) + ")");
+      if (v < 0) bad("is negative (" + format_number(v, 17) + ")");
       if (k > 0 && v < values[j - 1])
-        bad("is " + text(v) + ", below the particle's previous flaw (" + text(values[j - 1]) +
-            "): each particle's thresholds must ascend");
+        bad("is " + format_number(v, 17) + ", below the particle's previous flaw (" +
+            format_number(values[j - 1], 17) + "): each particle's thresholds must ascend");
     }
   }
 }
