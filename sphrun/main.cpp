@@ -12,6 +12,7 @@
 #include "sph/eos/material_ids.hpp"
 #include "sph/integrator/simulation.hpp"
 #include "sph/io/snapshot.hpp"
+#include "sph/io/streams.hpp"
 #include "sph/scene/scene.hpp"
 
 int main(int argc, char** argv) {
@@ -22,7 +23,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   int threads = 0;
   bool quiet = false, overwrite = false, force = false;
-  app.add_option("scene", scene_path, "Scene file (TOML)")->required();
+  app.add_option("scene", scene_path, "Scene file (TOML; - for standard input)")->required();
   app.add_option("--ic", ic,
                  "Initial conditions (HDF5, SWIFT layout; - for standard input); "
                  "overrides run.ic");
@@ -75,6 +76,10 @@ int main(int argc, char** argv) {
       return;
     }
     if (!ic.empty()) scene.run.ic = ic;
+    if (sph::io::is_stream(scene_path) && sph::io::is_stream(scene.run.ic))
+      throw sph::InputError("-",
+                            "the scene and the initial conditions cannot both be read from "
+                            "standard input: give one of them as a file");
     if (scene.run.ic.empty())
       throw sph::InputError(scene_path, "no initial conditions: set [run] ic or pass --ic");
     sph::io::ReadOptions ro;

@@ -49,6 +49,16 @@ for k in a["PartType0"]:
     assert np.array_equal(a["PartType0"][k][:], b["PartType0"][k][:]), k
 PY
 
+# A scene from standard input gives the same run as from its file (issue 25, item 10); its
+# relative paths are the current folder's.
+"$SPHRUN" - --ic file.h5 --out run_scene_pipe --quiet < scene.toml
+"$PYTHON" - <<'PY' || fail "run of a piped scene differs from the file's run"
+import h5py, numpy as np
+a, b = h5py.File("run_file/snapshot_0001.h5"), h5py.File("run_scene_pipe/snapshot_0001.h5")
+for k in a["PartType0"]:
+    assert np.array_equal(a["PartType0"][k][:], b["PartType0"][k][:]), k
+PY
+
 # Bad input: exit code, one-line message naming the file, and no output left behind.
 expect_error() {  # expected-code message-fragment command...
   local code=$1 fragment=$2; shift 2
@@ -61,6 +71,9 @@ expect_error() {  # expected-code message-fragment command...
   [ "$(grep -c 'error' err.txt)" -eq 1 ] || fail "more than one error line: $(cat err.txt)"
 }
 expect_error 1 "missing.h5: no such file" "$SPHRUN" scene.toml --ic missing.h5 --out bad1
+expect_error 1 "the scene and the initial conditions cannot both be read from standard input" \
+  "$SPHRUN" - --ic - --out bad_streams < scene.toml
+printf '[hydro]\netaa = 1\n' | expect_error 1 "-: [hydro] unknown key 'etaa'" "$SPHRUN" - --ic file.h5 --out bad_scene
 echo "not hdf5" > text.h5
 expect_error 1 "text.h5: is not an HDF5 file" "$SPHRUN" scene.toml --ic text.h5 --out bad2
 "$PYTHON" - <<'PY'

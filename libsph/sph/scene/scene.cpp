@@ -460,6 +460,9 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  // "-": the scene from standard input (PRODUCT.md); its relative paths are then the current
+  // folder's, as a file's are its folder's.
+  if (io::is_stream(path)) return parse_scene(io::read_standard_input(), "-", ".", overrides);
   const std::string text = io::read_file(path);
   std::string dir = std::filesystem::path(path).parent_path().string();
   if (dir.empty()) dir = ".";
