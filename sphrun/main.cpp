@@ -7,6 +7,7 @@
 #include <string>
 
 #include "sph/app/program.hpp"
+#include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
 #include "sph/core/format.hpp"
 #include "sph/eos/material_ids.hpp"
@@ -95,6 +96,18 @@ int main(int argc, char** argv) {
       throw sph::InputError(scene.run.ic,
                             "/PartType0/MaterialIDs is missing: add it, or give [materials.0] in "
                             "the scene to run every particle as that ideal gas");
+    // Files are SI (PRODUCT.md): a speed at or above light's is a broken file, whose square
+    // would make every force it enters NaN (issue 25, item 12).
+    {
+      const auto v = initial.particles.vec(sph::Field::velocity);
+      for (std::size_t i = 0; i < initial.particles.size(); ++i) {
+        const double speed = std::hypot(v.x[i], v.y[i], v.z[i]);
+        if (!(speed < sph::constants::speed_of_light))
+          throw sph::InputError(scene.run.ic, "/PartType0/Velocities entry " + std::to_string(i) +
+                                                  ": speed " + sph::format_number(speed, 6) +
+                                                  " m/s is not below the speed of light");
+      }
+    }
     // A 1D Sod IC must not run as 3D (issue 25, item 9): the file's Dimension, when it gives
     // one, is the scene's.
     if (initial.header.dimension_in_file && initial.header.dimension != scene.run.dimension)

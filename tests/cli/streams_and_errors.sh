@@ -86,7 +86,8 @@ for name, edit in [("nan.h5", lambda f: f["PartType0/InternalEnergies"].__setite
                    ("late.h5", lambda f: f["Header"].attrs.__setitem__("Time", [0.02])),
                    ("nantime.h5", lambda f: f["Header"].attrs.__setitem__("Time", [np.nan])),
                    ("early.h5", lambda f: f["Header"].attrs.__setitem__("Time", [-0.01])),
-                   ("nomat.h5", lambda f: f["PartType0"].__delitem__("MaterialIDs"))]:
+                   ("nomat.h5", lambda f: f["PartType0"].__delitem__("MaterialIDs")),
+                   ("fast.h5", lambda f: f["PartType0/Velocities"].__setitem__(7, [3e8, 0, 0]))]:
     shutil.copy("file.h5", name)
     with h5py.File(name, "r+") as f:
         edit(f)
@@ -96,6 +97,10 @@ expect_error 1 "dup.h5: /PartType0/ParticleIDs: duplicate ID 1" "$SPHRUN" scene.
 expect_error 1 "mat.h5: /PartType0/MaterialIDs entry 2: unknown material ID 777" "$SPHRUN" scene.toml --ic mat.h5 --out bad5
 expect_error 1 "mass.h5: /PartType0/Masses entry 0 is not positive" "$SPHRUN" scene.toml --ic mass.h5 --out bad6
 expect_error 1 "required dataset /PartType0/SmoothingLengths" "$SPHRUN" scene.toml --ic noh.h5 --out bad7
+# A speed not below light's is a broken file, not a run whose forces turn NaN (issue 25,
+# item 12; unit/loud_trouble_blame.cpp for such a speed reached during a run).
+expect_error 1 "fast.h5: /PartType0/Velocities entry 7: speed 3e+08 m/s is not below the speed of light" \
+  "$SPHRUN" scene.toml --ic fast.h5 --out bad_fast
 # Nothing to run is an error, not "0 steps" and success (issue 25, item 9).
 expect_error 1 "late.h5: /Header Time 0.02 s is not before [run] t_end = 0.01 s" "$SPHRUN" scene.toml --ic late.h5 --out bad8
 expect_error 1 "nantime.h5: /Header Time is not finite" "$SPHRUN" scene.toml --ic nantime.h5 --out bad9

@@ -501,8 +501,34 @@ class Simulation {
       }
     }
     if (bad == n) return;
+    const auto id = p_.integer(Field::particle_id);
+    // A non-finite acceleration is often another particle's doing: one whose speed is above
+    // the speed of light, or whose square overflows, makes every pair term it enters NaN.
+    // Blame that particle, not the first victim in memory order (issue 25, item 12).
+    if (what.rfind("acceleration", 0) == 0) {
+      std::size_t fastest = 0;
+      double v2_max = -1;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double v2 = v.x[i] * v.x[i] + v.y[i] * v.y[i] + v.z[i] * v.z[i];
+        if (!(v2 <= v2_max)) {  // an overflowed (inf) square wins
+          v2_max = v2;
+          fastest = i;
+          if (!std::isfinite(v2)) break;
+        }
+      }
+      const double c = constants::speed_of_light;
+      if (!std::isfinite(v2_max) || v2_max > c * c) {
+        const double speed =
+            std::max({std::abs(v.x[fastest]), std::abs(v.y[fastest]), std::abs(v.z[fastest])});
+        what = "speed " + fmt("%g", std::isfinite(v2_max) ? std::sqrt(v2_max) : speed) +
+               " m/s, above the speed of light: the forces it enters are not finite (particle "
+               "ID " +
+               std::to_string(id[bad]) + "'s " + what + ")";
+        bad = fastest;
+      }
+    }
     std::ostringstream m;
-    m << "particle ID " << p_.integer(Field::particle_id)[bad] << " (material "
+    m << "particle ID " << id[bad] << " (material "
       << (p_.has(Field::material_id) ? p_.integer(Field::material_id)[bad] : 0) << "): " << what
       << " at step " << step_ << ", t = " << time_ << " s (" << when << ")";
     fail(m.str());
