@@ -15,6 +15,7 @@ option(SPH_NATIVE "Tune for the building machine (-march=native)" ON)
 option(SPH_BUILD_TESTS "Build the test suite" ON)
 option(SPH_BUILD_BENCH "Build the benchmark programs" ON)
 option(SPH_WITH_MPI "Look for MPI (domain decomposition comes later)" OFF)
+option(SPH_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -40,6 +41,14 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   # GCC 12 reports -Wrestrict inside std::string's operator+ at -O3 (GCC bug 105329), a
   # false positive in the standard library, not in our code.
   list(APPEND SPH_WARNINGS -Wno-restrict)
+endif()
+
+if(SPH_SANITIZE)
+  # scripts/sanitize.sh: every UBSan report is fatal (-fno-sanitize-recover), so a test that
+  # triggers one fails; frame pointers keep the reports' stacks readable.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 add_subdirectory(libsph)

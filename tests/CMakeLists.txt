@@ -26,7 +26,8 @@ foreach(suite unit validation stability long)
     target_compile_options(${target} PRIVATE ${SPH_WARNINGS})
     target_compile_definitions(${target} PRIVATE
       SPH_TEST_PYTHON="${SPH_SYSTEM_PYTHON}"
-      SPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+      SPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+      SPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(${target}
       TEST_PREFIX "${suite}."
       PROPERTIES LABELS ${suite} ENVIRONMENT "OMP_NUM_THREADS=2"

@@ -23,7 +23,8 @@ TEST(EosMaterials, IdealGasDefaults) {
   const double cv = sph::constants::k_B / (2.0 / 3.0 * sph::constants::atomic_mass);
   EXPECT_NEAR(m.temperature(0, rho, 1e6), 1e6 / cv, 1e-12 * 1e6 / cv);
   // Entropy constant on the adiabat u ~ rho^(gamma - 1).
-  EXPECT_NEAR(m.entropy(0, 1.0, 1e6), m.entropy(0, 8.0, 1e6 * 4.0), 1e-9 * std::fabs(m.entropy(0, 1.0, 1e6)));
+  EXPECT_NEAR(m.entropy(0, 1.0, 1e6), m.entropy(0, 8.0, 1e6 * 4.0),
+              1e-9 * std::fabs(m.entropy(0, 1.0, 1e6)));
   EXPECT_NEAR(m.density(0, s.P, m.temperature(0, rho, u)), rho, 1e-12 * rho);
   EXPECT_TRUE(std::isnan(m.reference_density(0)));
 }
@@ -42,10 +43,19 @@ TEST(EosMaterials, SceneOverridesBuiltIn) {
 
 TEST(EosMaterials, CustomTillotsonFromKeys) {
   Materials m;
-  sph::eos::MaterialKeys k = {{"eos", std::string("tillotson")}, {"name", std::string("my_rock")},
-                              {"rho0", 2700.0}, {"a", 0.5}, {"b", 1.5}, {"A", 2.67e10},
-                              {"B", 2.67e10}, {"E0", 4.87e8}, {"E_iv", 4.72e6}, {"E_cv", 1.82e7},
-                              {"alpha", 5.0}, {"beta", 5.0}, {"c_v", 790.0}};
+  sph::eos::MaterialKeys k = {{"eos", std::string("tillotson")},
+                              {"name", std::string("my_rock")},
+                              {"rho0", 2700.0},
+                              {"a", 0.5},
+                              {"b", 1.5},
+                              {"A", 2.67e10},
+                              {"B", 2.67e10},
+                              {"E0", 4.87e8},
+                              {"E_iv", 4.72e6},
+                              {"E_cv", 1.82e7},
+                              {"alpha", 5.0},
+                              {"beta", 5.0},
+                              {"c_v", 790.0}};
   m.configure(901, k, "scene.toml [materials.901]");
   const auto ref = Materials::with_builtins();
   EXPECT_DOUBLE_EQ(m.pressure(901, 3000, 1e6), ref.pressure(103, 3000, 1e6));
@@ -68,10 +78,19 @@ TEST(EosMaterials, BadKeysGiveInputErrors) {
   EXPECT_NE(msg(0, {{"gama", 1.4}}).find("unknown key 'gama'"), std::string::npos);
   EXPECT_NE(msg(0, {{"gamma", std::string("x")}}).find("expected a number"), std::string::npos);
   EXPECT_NE(msg(0, {{"gamma", 0.9}}).find("gamma"), std::string::npos);
-  EXPECT_NE(msg(903, {{"eos", std::string("tillotson")}, {"rho0", 1.0}}).find("missing key"), std::string::npos);
+  // Non-finite values pass no range check silently: inf > 1 passed gamma's (issue 25, found
+  // by unit/fuzz_readers.cpp).
+  EXPECT_NE(msg(0, {{"gamma", INFINITY}}).find("key 'gamma': expected a finite number"),
+            std::string::npos);
+  EXPECT_NE(msg(103, {{"A", std::string("inf")}}).find("key 'A': expected a finite number"),
+            std::string::npos);
+  EXPECT_NE(msg(903, {{"eos", std::string("tillotson")}, {"rho0", 1.0}}).find("missing key"),
+            std::string::npos);
   EXPECT_NE(msg(904, {{"gamma", 1.4}}).find("not built in"), std::string::npos);
-  EXPECT_NE(msg(905, {{"eos", std::string("magic")}}).find("unknown equation of state"), std::string::npos);
-  EXPECT_NE(msg(400, {{"table", std::string("/nonexistent/t.txt")}}).find("cannot open"), std::string::npos);
+  EXPECT_NE(msg(905, {{"eos", std::string("magic")}}).find("unknown equation of state"),
+            std::string::npos);
+  EXPECT_NE(msg(400, {{"table", std::string("/nonexistent/t.txt")}}).find("cannot open"),
+            std::string::npos);
   EXPECT_THROW(m.add_builtin(400), sph::InputError);
 }
 

@@ -113,6 +113,9 @@ TEST(Scene, BadValuesAreNamed) {
   EXPECT_NE(error_of("[run]\nt_end = 1\n[hydro]\nh_min = 5.0\nh_max = 2.0\n")
                 .find("[hydro] h_min (5.0 m) is above h_max (2.0 m)"),
             std::string::npos);
+  EXPECT_NE(error_of("[run]\nt_end = 1\n[hydro]\neta = 1e308\n")
+                .find("[hydro] eta must be at most 10 (got 1e+308"),
+            std::string::npos);
   EXPECT_NE(error_of("[run]\nt_end = 1\n[hydro]\nh_min = -1.0\n")
                 .find("[hydro] h_min must not be negative (got -1.0)"),
             std::string::npos);

@@ -1,4 +1,5 @@
 // A material from a scene's key/values ([materials.<id>] in a scene, see materials.hpp).
+#include <cmath>
 #include <cstdlib>
 #include <set>
 #include <utility>
@@ -19,14 +20,22 @@ std::string show(const MaterialValue& v) {
   return t;
 }
 
+// Every material parameter is a finite number: inf passed the range checks (gamma = inf > 1)
+// and nan would pass none of them silently (found by tests/unit/fuzz_readers.cpp).
 double number(const MaterialKeys& keys, const std::string& key, const std::string& where) {
   const MaterialValue& v = keys.find(key)->second;
-  if (const auto* d = std::get_if<double>(&v)) return *d;
-  const std::string& s = std::get<std::string>(v);
-  char* end = nullptr;
-  const double d = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0')
-    throw InputError(where, "key '" + key + "': expected a number, got " + show(v));
+  double d = 0;
+  if (const auto* x = std::get_if<double>(&v)) {
+    d = *x;
+  } else {
+    const std::string& s = std::get<std::string>(v);
+    char* end = nullptr;
+    d = std::strtod(s.c_str(), &end);
+    if (s.empty() || *end != '\0')
+      throw InputError(where, "key '" + key + "': expected a number, got " + show(v));
+  }
+  if (!std::isfinite(d))
+    throw InputError(where, "key '" + key + "': expected a finite number, got " + show(v));
   return d;
 }
 

@@ -271,6 +271,17 @@ bool has_link(hid_t loc, const char* name) {
   return H5Lexists(loc, name, H5P_DEFAULT) > 0;
 }
 
+// The group at `path` (say "/Header"), or InputError: a damaged file can list a link whose
+// object cannot be opened, and every call on the invalid handle would fail (or, for an
+// object's attribute count, read garbage: the fuzzer found a loop over 10^18 attributes).
+Handle open_group(hid_t file, const char* path, const std::string& name) {
+  Handle g = detail::group_handle(H5Gopen2(file, path, H5P_DEFAULT));
+  if (!g.valid())
+    throw InputError(name,
+                     std::string("/") + path + " cannot be opened as a group (damaged file?)");
+  return g;
+}
+
 bool read_double_attribute(hid_t loc, const char* name, std::vector<double>& out) {
   if (H5Aexists(loc, name) <= 0) return false;
   Handle attr = detail::attribute_handle(H5Aopen(loc, name, H5P_DEFAULT));
@@ -302,7 +313,7 @@ std::string read_string_attribute(hid_t attr) {
 FileUnits read_units(hid_t file, const std::string& name) {
   FileUnits u;
   if (!has_link(file, "Units")) return u;  // no /Units: the file is taken to be SI
-  Handle g = detail::group_handle(H5Gopen2(file, "Units", H5P_DEFAULT));
+  Handle g = open_group(file, "Units", name);
   struct Entry {
     const char* attr;
     double* target;
@@ -514,20 +525,28 @@ void complete_pools(Particles& p, const std::array<bool, field_count>& in_file,
 }
 
 /// /Parameters as (name, value) pairs in the file's order.
-std::vector<std::pair<std::string, std::string>> read_parameter_group(hid_t file) {
+std::vector<std::pair<std::string, std::string>> read_parameter_group(hid_t file,
+                                                                      const std::string& name) {
   std::vector<std::pair<std::string, std::string>> out;
   if (!has_link(file, "Parameters")) return out;
-  Handle params = detail::group_handle(H5Gopen2(file, "Parameters", H5P_DEFAULT));
+  Handle params = open_group(file, "Parameters", name);
   H5O_info_t oinfo;
-  H5Oget_info2(params, &oinfo, H5O_INFO_NUM_ATTRS);
+  if (H5Oget_info2(params, &oinfo, H5O_INFO_NUM_ATTRS) < 0)
+    throw InputError(name, "/Parameters: its attributes cannot be listed (damaged file?)");
   for (hsize_t k = 0; k < oinfo.num_attrs; ++k) {
     Handle attr = detail::attribute_handle(
         H5Aopen_by_idx(params, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
     if (!attr.valid())
       attr = detail::attribute_handle(
           H5Aopen_by_idx(params, ".", H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
-    if (!attr.valid()) continue;
+    if (!attr.valid())
+      throw InputError(name, "/Parameters: attribute " + std::to_string(k) + " of " +
+                                 std::to_string(oinfo.num_attrs) +
+                                 " cannot be opened (damaged file?)");
     const ssize_t len = H5Aget_name(attr, 0, nullptr);
+    if (len < 0)
+      throw InputError(name, "/Parameters: attribute " + std::to_string(k) +
+                                 " has no readable name (damaged file?)");
     std::string key(static_cast<std::size_t>(len), '\0');
     H5Aget_name(attr, static_cast<std::size_t>(len) + 1, key.data());
     out.emplace_back(key, read_string_attribute(attr));
@@ -539,7 +558,7 @@ Snapshot read_contents(hid_t file, const std::string& name, const ReadOptions& o
   Snapshot s;
   const FileUnits units = read_units(file, name);
   if (has_link(file, "Header")) {
-    Handle header = detail::group_handle(H5Gopen2(file, "Header", H5P_DEFAULT));
+    Handle header = open_group(file, "Header", name);
     std::vector<double> v;
     if (read_double_attribute(header, "Time", v)) s.header.time = v[0] * units.to_si({0, 0, 1, 0});
     if (read_double_attribute(header, "BoxSize", v)) {
@@ -558,14 +577,14 @@ Snapshot read_contents(hid_t file, const std::string& name, const ReadOptions& o
                                      "; only gas particles (PartType0) are supported");
   }
   if (has_link(file, "RuntimePars")) {
-    Handle rp = detail::group_handle(H5Gopen2(file, "RuntimePars", H5P_DEFAULT));
+    Handle rp = open_group(file, "RuntimePars", name);
     std::vector<double> v;
     if (read_double_attribute(rp, "PeriodicBoundariesOn", v)) s.header.periodic = v[0] != 0;
   }
-  s.parameters = read_parameter_group(file);
+  s.parameters = read_parameter_group(file, name);
   if (!has_link(file, "PartType0"))
     throw InputError(name, "no particle group /PartType0 (not a SWIFT snapshot or IC file?)");
-  Handle group = detail::group_handle(H5Gopen2(file, particle_group, H5P_DEFAULT));
+  Handle group = open_group(file, particle_group, name);
   std::size_t n = 0;
   bool n_known = false;
   // Coordinates first: they fix N.
@@ -754,7 +773,7 @@ Snapshot read_snapshot(const std::string& path, const ReadOptions& options) {
 
 std::vector<std::pair<std::string, std::string>> read_parameters(const std::string& path) {
   Handle file = open_for_reading(path);
-  return read_parameter_group(file);
+  return read_parameter_group(file, path);
 }
 
 std::uint64_t estimated_file_bytes(const Particles& p, const std::vector<Field>& extra,

@@ -442,6 +442,11 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
     throw InputError(name, "[artificial_viscosity] needs [hydro]");
   if (s.artificial_conductivity && !s.hydro)
     throw InputError(name, "[artificial_conductivity] needs [hydro]");
+  // eta = 10 is ~25 000 neighbours in 3D; above it a typo (1e308 ran into a NaN density at
+  // step 0 instead of an error naming the key).
+  if (s.hydro && s.hydro->eta > 10)
+    throw InputError(name, "[hydro] eta must be at most 10 (got " + float_text(s.hydro->eta) +
+                               "; 1.2-1.6 is usual: h = eta (m/rho)^(1/d))");
   if (s.hydro && s.hydro->h_min > s.hydro->h_max)
     throw InputError(name, "[hydro] h_min (" + float_text(s.hydro->h_min) + " m) is above h_max (" +
                                float_text(s.hydro->h_max) + " m)");

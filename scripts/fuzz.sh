@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The readers' fuzz test (tests/unit/fuzz_readers.cpp) for many more inputs than the suite
+# runs: mutated snapshots through the snapshot reader, mutated scenes through the scene
+# parser and the materials, each accepted or refused with an InputError; no crash, hang or
+# sanitizer report. Uses the sanitizer build of scripts/sanitize.sh when there is one.
+#   INPUTS (200000)   inputs per reader
+#   BUILD_DIR         build folder (default: build-sanitize if built, else build)
+# A failure names its input; SPH_FUZZ_DUMP=K writes input K to fuzz_input.h5/.toml.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if [ -z "${BUILD_DIR:-}" ]; then
+  BUILD_DIR=build
+  [ -x build-sanitize/tests/test_unit_fuzz_readers ] && BUILD_DIR=build-sanitize
+fi
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+SPH_FUZZ_INPUTS=${INPUTS:-200000} timeout 7200 "$BUILD_DIR/tests/test_unit_fuzz_readers"
