@@ -12,6 +12,5 @@ if [ -z "${BUILD_DIR:-}" ]; then
   BUILD_DIR=build
   [ -x build-sanitize/tests/test_unit_fuzz_readers ] && BUILD_DIR=build-sanitize
 fi
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1}
-export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+source scripts/sanitizer-options.sh
 SPH_FUZZ_INPUTS=${INPUTS:-200000} timeout 7200 "$BUILD_DIR/tests/test_unit_fuzz_readers"

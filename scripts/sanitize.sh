@@ -1,18 +1,23 @@
 #!/usr/bin/env bash
 # The default test suite under AddressSanitizer and UndefinedBehaviorSanitizer (issue 25):
-# every program and test built with -fsanitize=address,undefined at -O1 (a UBSan report is
-# fatal, so the test that triggers it fails), then `ctest -LE long`. Then the readers' fuzz
-# test for FUZZ_INPUTS mutated inputs (default 20000; scripts/fuzz.sh runs more).
+# everything built with -fsanitize=address,undefined (SPH_SANITIZE) at -O1 with NDEBUG as in
+# Release, then `ctest -LE long`, then the readers' fuzz test for FUZZ_INPUTS inputs per
+# reader (default 20000; scripts/fuzz.sh runs more). A UBSan report is fatal
+# (-fno-sanitize-recover), so the test that triggers one fails.
 #   BUILD_DIR (build-sanitize)   build folder
-# Expects the packages of scripts/install-deps.sh. About 15 min to build on 2 cores.
+# Expects the packages of scripts/install-deps.sh. About 20 min to build and 20 min to test
+# on 2 cores.
+#
+# NDEBUG: without it CGAL's assertions fire on the flat cells that a lattice's Delaunay
+# triangulation holds (four co-circular points of a square), whose circumradius Release
+# computes as infinite and the alpha shape never takes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build-sanitize}
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DSPH_SANITIZE=ON -DSPH_BUILD_BENCH=OFF > /dev/null
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" -DSPH_SANITIZE=ON -DSPH_BUILD_BENCH=OFF \
+  > /dev/null
 ninja -C "$BUILD_DIR"
-# detect_leaks=0: HDF5 and VTK keep allocations past exit by design; leaks are not the aim.
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1}
-export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+source scripts/sanitizer-options.sh
 ctest --test-dir "$BUILD_DIR" -LE long --output-on-failure -j 2 --timeout 1800
 SPH_FUZZ_INPUTS=${FUZZ_INPUTS:-20000} "$BUILD_DIR/tests/test_unit_fuzz_readers"

@@ -260,7 +260,9 @@ TEST(FractureDamage, DamageCapIsTheActiveFraction) {
   EXPECT_EQ(damage_cap(12, 10), 1.0);  // never above 1
   EXPECT_EQ(damage_cap(5, 0), 0.0);    // no flaws: no damage
   // As a cap on the integrated D^(1/3): (n_act / n_tot)^(1/3) (BA95, Schaefer et al. 2016).
-  EXPECT_NEAR(std::cbrt(damage_cap(3, 10)), std::cbrt(0.3), 1e-16);
+  // 4e-16: two ulps at 0.67; glibc's cbrt is within one, the compiler's constant fold of
+  // cbrt(0.3) is correctly rounded (they differ by one ulp at -O1).
+  EXPECT_NEAR(std::cbrt(damage_cap(3, 10)), std::cbrt(0.3), 4e-16);
 }
 
 }  // namespace

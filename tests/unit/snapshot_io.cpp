@@ -45,7 +45,8 @@ void expect_identical(const Snapshot& a, const Snapshot& b) {
     } else if (fi.kind == FieldKind::pool) {  // its own length
       const auto va = a.particles.pool(f), vb = b.particles.pool(f);
       ASSERT_EQ(va.size(), vb.size()) << fi.name;
-      ASSERT_EQ(0, std::memcmp(va.data(), vb.data(), va.size_bytes())) << fi.name;
+      // (memcmp of an empty pool's null data is undefined even for 0 bytes: UBSan.)
+      if (!va.empty()) ASSERT_EQ(0, std::memcmp(va.data(), vb.data(), va.size_bytes())) << fi.name;
     } else {
       for (int c = 0; c < component_count(fi.kind); ++c) {
         const auto va = a.particles.component(f, c), vb = b.particles.component(f, c);
