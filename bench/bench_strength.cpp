@@ -154,14 +154,21 @@ int main(int argc, char** argv) {
     const double t_strength = fastest(steps, [&] {
       st = physics::compute_strength(p, search, cfg, solids, hydro, 3, {}, dt, step);
     });
+    // With Monaghan's artificial stress (from the kernel-smoothed stress: one more pass).
+    physics::StrengthConfig cfg_art = cfg;
+    cfg_art.artificial_stress = 0.3;
+    const double t_art = fastest(steps, [&] {
+      physics::compute_strength(p, search, cfg_art, solids, hydro, 3, {}, dt, step);
+    });
     const double t_yield =
         fastest(steps, [&] { physics::limit_stress(p, Field::deviatoric_stress, cfg, solids); });
     std::printf(
         "N = %.0f: density %.3f s (%.3g /s), forces %.3f s (%.3g /s), strength %.3f s "
         "(%.3g /s; %.0f solid pairs per particle, %zu uncorrected), yield limit %.4f s; "
-        "strength / forces = %.2f\n",
+        "strength / forces = %.2f; with artificial stress %.3f s (%.2f of strength)\n",
         N, t_density, N / t_density, t_forces, N / t_forces, t_strength, N / t_strength,
-        static_cast<double>(st.pairs) / N, st.uncorrected, t_yield, t_strength / t_forces);
+        static_cast<double>(st.pairs) / N, st.uncorrected, t_yield, t_strength / t_forces, t_art,
+        t_art / t_strength);
     for (Field f : physics::fracture_fields) p.require(f);
     std::size_t flaws = 0;
     const double t0 = cpu();

@@ -93,13 +93,4 @@ set -e
 for part in "material 100 (iron)" "cohesion_intact"; do
   grep -qF -- "$part" bad2.txt || { echo "FAIL: message lacks '$part': $(cat bad2.txt)"; exit 1; }
 done
-# Artificial stress above eta 1.3 is warned about (measured to speed the tensile instability
-# up there, README); at eta 1.2 it is not.
-"$SPHRUN" solid.toml --ic body.h5 --out as1 --set strength.artificial_stress=0.3 \
-  --set run.t_end=0.01 2> as1.txt || { cat as1.txt; exit 1; }
-grep -qF "warning: [strength] artificial_stress = 0.3 at [hydro] eta = 1.487" as1.txt ||
-  { echo "FAIL: no artificial-stress warning: $(cat as1.txt)"; exit 1; }
-"$SPHRUN" solid.toml --ic body.h5 --out as2 --set strength.artificial_stress=0.3 \
-  --set hydro.eta=1.2 --set run.t_end=0.01 2> as2.txt || { cat as2.txt; exit 1; }
-if grep -qF "artificial_stress" as2.txt; then echo "FAIL: warned at eta 1.2"; exit 1; fi
 echo "strength_scene: ok"

@@ -4,7 +4,8 @@
 //   M_i    = sum_{j solid, r < H_i} (m_j/rho_i) (x_j - x_i) (x) grad_i W(h_i),  C_i = M_i^-T
 //            where 1/sigma_min(M_i) <= 4, else C_i = I,
 //   a_i   += sum_{j solid} m_j [S_i/(Omega_i rho_i^2) g~_i + S_j/(Omega_j rho_j^2) g~_j]
-//            + m_j f_ij^4 (R_i + R_j) (grad_i W(h_i) + grad_i W(h_j))/2
+//            + m_j f_ij^4 (R_i + R_j) (grad_i W(h_i) + grad_i W(h_j))/2, R_i from the
+//            kernel-smoothed stress sum_j V_j sigma_j W_ij(h_i) / sum_j V_j W_ij(h_i)
 //   du_i  -= sum_{j solid} m_j f^4 v_ij . (R_i + R_j) grad W_mean / 2  (the stress's own
 //            work, sum_j m_j v_ij . [S_i/(Omega_i rho_i^2) g~_i], is staged: below)
 //   L_i    = sum_j (m_j/rho_i) (v_j - v_i) (x) g~_i
@@ -158,8 +159,21 @@ Twin twin(const Particles& p, double art_eps, double eta, bool work_in_rate = fa
     t << q(0), q(3), q(4), q(3), q(1), q(5), q(4), q(5), q(2);
     return t;
   };
-  auto R = [&](std::size_t i) {  // Gray et al. (2001), eqs. 26-28
-    Matrix3d sigma = S(i) - P[i] * Matrix3d::Identity();
+  const double gam = OwnWendlandC2::gamma();
+  // Gray et al. (2001), eqs. 26-28, of the kernel-smoothed stress sum_j V_j sigma_j W_ij(h_i)
+  // / sum_j V_j W_ij(h_i) over the solids within H_i, i included.
+  auto R = [&](std::size_t i) {
+    Matrix3d sum = Matrix3d::Zero();
+    double weight = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (mat[j] != 1) continue;
+      const double r = Vector3d(x.x[i] - x.x[j], x.y[i] - x.y[j], x.z[i] - x.z[j]).norm();
+      if (r >= gam * h[i]) continue;
+      const double w = m[j] / rho[j] * OwnWendlandC2::W(r, h[i]);
+      sum += w * (S(j) - P[j] * Matrix3d::Identity());
+      weight += w;
+    }
+    const Matrix3d sigma = sum / weight;
     Eigen::SelfAdjointEigenSolver<Matrix3d> es(sigma);
     Matrix3d out = Matrix3d::Zero();
     for (int k = 0; k < 3; ++k) {
@@ -170,7 +184,6 @@ Twin twin(const Particles& p, double art_eps, double eta, bool work_in_rate = fa
     }
     return out;
   };
-  const double gam = OwnWendlandC2::gamma();
   Twin t;
   t.a.assign(n, Vector3d::Zero());
   t.a_scale.assign(n, Vector3d::Zero());

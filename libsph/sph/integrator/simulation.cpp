@@ -400,18 +400,6 @@ class Simulation {
                    "%s: warning: [hydro] cfl = %g is above 1: a step is then longer than a "
                    "signal takes to cross the kernel and the run is unstable (usual: 0.1-0.3)\n",
                    options_.program.c_str(), scene_.hydro->cfl);
-    // Issue 21, measured: in a periodic basalt box under uniform tension (Wendland C2), the
-    // tensile instability grows 100-fold in 8 sound crossings at eta 1.5 without artificial
-    // stress; epsilon = 0.1 only slows it and 0.15-0.3 speed it up (0.3 also breaks the
-    // elastic plate that runs clean without it); at eta 1.2 epsilon = 0.3 delays it (1e4-fold
-    // less growth after 8 crossings) without stopping it.
-    // Monaghan's (2000) term is calibrated for few neighbours: say so where it is used.
-    if (scene_.strength && scene_.strength->artificial_stress > 0 && scene_.hydro->eta > 1.3)
-      std::fprintf(stderr,
-                   "%s: warning: [strength] artificial_stress = %g at [hydro] eta = %g: above "
-                   "eta 1.3 it was measured to speed the tensile instability up, not to stop it "
-                   "(README, solid bodies); eta 1.2 is where it helps\n",
-                   options_.program.c_str(), scene_.strength->artificial_stress, scene_.hydro->eta);
     const auto m = p_.real(Field::mass);
     const auto c = p_.real(Field::sound_speed);
     double mass = 0, c2 = 0;

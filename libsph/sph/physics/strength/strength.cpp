@@ -42,8 +42,9 @@ constexpr double max_correction_gain = 4.0;
 struct Scratch {
   std::vector<std::uint8_t> solid, elastic, staged;
   std::vector<double> c_long, H_inv, dW_norm, gain;
-  std::vector<Eigen::Matrix3d> C, T, R;  // correction, S C/(Omega rho^2), artificial stress
-  std::vector<Eigen::Matrix3d> L_mid;    // the staged particles' velocity gradients
+  std::vector<Eigen::Matrix3d> C, T, R;       // correction, S C/(Omega rho^2), artificial stress
+  std::vector<Eigen::Matrix3d> L_mid;         // the staged particles' velocity gradients
+  std::vector<Eigen::Matrix3d> sigma_smooth;  // the kernel-smoothed stress (artificial stress)
 };
 Scratch& scratch() {
   static thread_local Scratch s;
@@ -386,7 +387,7 @@ StrengthStats run(Particles& p, tree::NeighbourSearch& search, const StrengthCon
     if (art) {
       Eigen::Matrix3d sigma = stress_factor(i) * S.get(i);
       sigma.diagonal().array() -= P[i];
-      R[i] = artificial_stress(sigma, rho[i], cfg.artificial_stress);
+      R[i] = sigma;  // the stress itself; smoothed and turned into R below
     }
     // The shear stiffness the forces see: with [fracture] and von Mises, (1 - D) G (the
     // force carries (1 - D) S). Broken rock carries no shear wave: its c_L is c, and an
@@ -395,6 +396,55 @@ StrengthStats run(Particles& p, tree::NeighbourSearch& search, const StrengthCon
     const double G = stress_factor(i) * solids[mat[i]].shear_modulus;
     elastic[i] = G > 0 ? 1 : 0;
     c_long[i] = (G > 0 ? gain[i] : 1.0) * longitudinal_sound_speed(c[i], G, rho[i]);
+  }
+
+  // The artificial stress from the kernel-smoothed stress, sum_j V_j sigma_j W_ij / sum_j V_j
+  // W_ij over the solids within H_i (i included). From each particle's own stress it followed
+  // the pressure's response to the lattice's shortest waves, whose force it reweighted until
+  // a bulk-modulus-scale mode grew (docs/analysis/artificial_stress_dispersion.py); the
+  // smoothed stress carries almost none of those waves.
+  if (art) {
+    std::vector<Eigen::Matrix3d>& smooth = sc_.sigma_smooth;
+    smooth.assign(n, Eigen::Matrix3d::Zero());
+#pragma omp parallel
+    {
+      std::vector<std::uint32_t> cand, stack;
+      const auto ng = static_cast<std::int64_t>(search.group_count());
+#pragma omp for schedule(dynamic, 8)
+      for (std::int64_t g = 0; g < ng; ++g) {
+        const tree::Node& grp = search.group(static_cast<std::size_t>(g));
+        if (!group_has_solid(grp)) continue;
+        search.candidates(static_cast<std::size_t>(g), tree::NeighbourMode::gather, cand, stack);
+        for (std::uint32_t i = grp.first; i < grp.last; ++i) {
+          if (!solid[i]) continue;
+          // The six independent components, summed in candidate order (thread-count free).
+          double sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0, weight = 0;
+          const double Hi_inv2 = H_inv[i] * H_inv[i];
+          for (const std::uint32_t j : cand) {
+            if (!solid[j]) continue;
+            const double q2 =
+                separation(x.x[i] - x.x[j], x.y[i] - x.y[j], x.z[i] - x.z[j], boundary)
+                    .squaredNorm() *
+                Hi_inv2;
+            if (q2 >= 1) continue;
+            const double w = m[j] / rho[j] * K::f(std::sqrt(q2));
+            const Eigen::Matrix3d& sj = R[j];
+            sxx += w * sj(0, 0), syy += w * sj(1, 1), szz += w * sj(2, 2);
+            sxy += w * sj(0, 1), sxz += w * sj(0, 2), syz += w * sj(1, 2);
+            weight += w;
+          }
+          Eigen::Matrix3d& out = smooth[i];
+          out << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
+          if (weight > 0)
+            out /= weight;
+          else
+            out = R[i];  // no solid within H_i (itself not among the candidates)
+        }
+      }
+    }
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      if (solid[i]) R[i] = artificial_stress(smooth[i], rho[i], cfg.artificial_stress);
   }
 
   // Pass 2: the stress force, its work and the velocity gradient with the corrected kernel
