@@ -146,11 +146,20 @@ expect_error 2 "OMP_NUM_THREADS must be a whole number from 1 to" env OMP_NUM_TH
 before=$(md5sum keep.h5)
 "$ICGEN" sod --dimension 3 --particles 3000000 -o keep.h5 2>/dev/null &
 pid=$!
-sleep 1
+# The interrupt while the temporary file is being written (it appears when the write
+# starts; the whole run takes under a second here, so a fixed sleep missed it).
+for _ in $(seq 1 500); do
+  ls -a | grep -q '\.tmp\.' && break
+  kill -0 "$pid" 2>/dev/null || break
+  sleep 0.01
+done
 kill -INT "$pid" 2>/dev/null || true
 set +e; wait "$pid"; rc=$?; set -e
-if [ "$rc" -ne 0 ]; then
-  [ "$(md5sum keep.h5)" = "$before" ] || fail "interrupted write changed the existing file"
+# The interrupt may land after the rename, as the program exits (a race the test cannot
+# close): then keep.h5 is the new file, and it must be whole. Never a half-written file.
+if [ "$rc" -ne 0 ] && [ "$(md5sum keep.h5)" != "$before" ]; then
+  "$PYTHON" -c "import h5py; c = h5py.File('keep.h5')['PartType0/Coordinates']; assert c.shape[0] > 1000; c[-1]" \
+    || fail "interrupted write left keep.h5 neither the old file nor a whole new one"
 fi
 ls -a | grep -q '\.tmp\.' && fail "a temporary file was left behind"
 echo "streams_and_errors: all checks passed"
