@@ -4,6 +4,8 @@
 # parser and the materials, each accepted or refused with an InputError; no crash, hang or
 # sanitizer report. Uses the sanitizer build of scripts/sanitize.sh when there is one.
 #   INPUTS (200000)   inputs per reader
+#   BATCH (1000)      inputs per process: HDF5 1.10 does not recover all its state from
+#                     thousands of damaged files in one process (a program reads one)
 #   BUILD_DIR         build folder (default: build-sanitize if built, else build)
 # A failure names its input; SPH_FUZZ_DUMP=K writes input K to fuzz_input.h5/.toml.
 set -euo pipefail
@@ -13,4 +15,10 @@ if [ -z "${BUILD_DIR:-}" ]; then
   [ -x build-sanitize/tests/test_unit_fuzz_readers ] && BUILD_DIR=build-sanitize
 fi
 source scripts/sanitizer-options.sh
-SPH_FUZZ_INPUTS=${INPUTS:-200000} timeout 7200 "$BUILD_DIR/tests/test_unit_fuzz_readers"
+INPUTS=${INPUTS:-200000} BATCH=${BATCH:-1000}
+for ((first = 0; first < INPUTS; first += BATCH)); do
+  last=$((first + BATCH < INPUTS ? first + BATCH : INPUTS))
+  echo "fuzz: inputs $first to $((last - 1))"
+  SPH_FUZZ_FIRST=$first SPH_FUZZ_INPUTS=$last timeout 3600 \
+    "$BUILD_DIR/tests/test_unit_fuzz_readers" --gtest_brief=1
+done

@@ -20,4 +20,4 @@ cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 ninja -C "$BUILD_DIR"
 source scripts/sanitizer-options.sh
 ctest --test-dir "$BUILD_DIR" -LE long --output-on-failure -j 2 --timeout 1800
-SPH_FUZZ_INPUTS=${FUZZ_INPUTS:-20000} "$BUILD_DIR/tests/test_unit_fuzz_readers"
+BUILD_DIR=$BUILD_DIR INPUTS=${FUZZ_INPUTS:-20000} scripts/fuzz.sh

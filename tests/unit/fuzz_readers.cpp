@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -31,6 +32,15 @@ namespace {
 
 std::size_t inputs(std::size_t fallback) {
   const char* e = std::getenv("SPH_FUZZ_INPUTS");
+  return e ? static_cast<std::size_t>(std::strtoull(e, nullptr, 10)) : fallback;
+}
+
+// SPH_FUZZ_FIRST=K: inputs before K are drawn (the stream stays the same) but not read, so
+// that scripts/fuzz.sh can spread a long run over processes. HDF5 1.10 does not recover all
+// of its state from thousands of damaged files in one process (after ~10^4 a stack smash in
+// its H5T__bit_get_d; any one of those files alone is refused cleanly, as a program reads it).
+std::size_t first_input(std::size_t fallback = 0) {
+  const char* e = std::getenv("SPH_FUZZ_FIRST");
   return e ? static_cast<std::size_t>(std::strtoull(e, nullptr, 10)) : fallback;
 }
 
@@ -112,15 +122,21 @@ TEST(FuzzReaders, MutatedSnapshotsAreReadOrRefusedWithTheFileNamed) {
   // goes through gives the same answers; after a few hundred refused images in one process
   // HDF5 1.10 reports "infinite loop closing library" at exit, its own leak in
   // H5LTopen_file_image, harmless to a program that reads one.)
+  // A new name for each input: after a damaged file whose close fails, HDF5 1.10 keeps it open
+  // and answers the next open of the same name from that stale state.
   const sph::test::TempDir dir;
-  const std::string file = dir.file("fuzz.h5");
   std::mt19937_64 rng(20261224);
   std::size_t accepted = 0, refused = 0;
-  // 4000: input 3882 hung the reader before open_group (a loop over a garbage attribute count).
+  // Inputs 3000-3999 by default (1000 files in one process, well below the ~1800 after which
+  // HDF5's own state was seen to fail, above): input 3882 hung the reader before open_group
+  // (a loop over a garbage attribute count).
+  const std::size_t first = first_input(3000);
   const std::size_t n = inputs(4000);
   for (std::size_t t = 0; t < n; ++t) {
     const std::string input = mutate_bytes(seeds[t % seeds.size()], rng);
     dump_if_asked(t, input, "fuzz_input.h5");
+    if (t < first) continue;
+    const std::string file = dir.file("fuzz_" + std::to_string(t) + ".h5");
     try {
       {
         std::ofstream out(file, std::ios::binary | std::ios::trunc);
@@ -135,8 +151,10 @@ TEST(FuzzReaders, MutatedSnapshotsAreReadOrRefusedWithTheFileNamed) {
       ADD_FAILURE() << "input " << t << " (" << input.size()
                     << " bytes): not an InputError: " << e.what();
     }
+    std::filesystem::remove(file);
   }
-  std::printf("%zu mutated snapshots: %zu read, %zu refused\n", n, accepted, refused);
+  std::printf("mutated snapshots %zu to %zu: %zu read, %zu refused\n", first, n - 1, accepted,
+              refused);
   EXPECT_GT(refused, 0u);
 }
 
@@ -223,6 +241,7 @@ TEST(FuzzReaders, MutatedScenesAreParsedOrRefusedWithTheFileNamed) {
   for (std::size_t t = 0; t < n; ++t) {
     const std::string input = mutate_scene(seeds[t % seeds.size()], rng);
     dump_if_asked(t, input, "fuzz_input.toml");
+    if (t < first_input()) continue;
     try {
       const sph::scene::Scene scene =
           sph::scene::parse_scene(input, "fuzz.toml", root + "/samples/sod");
