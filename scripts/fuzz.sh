@@ -5,7 +5,9 @@
 # sanitizer report. Uses the sanitizer build of scripts/sanitize.sh when there is one.
 #   INPUTS (200000)   inputs per reader
 #   BATCH (1000)      inputs per process: HDF5 1.10 does not recover all its state from
-#                     thousands of damaged files in one process (a program reads one)
+#                     damaged files read one after another in one process (a program reads
+#                     one); a batch may still end in HDF5's stack smash (seen in 1 of 30),
+#                     which the failing input alone does not reproduce
 #   BUILD_DIR         build folder (default: build-sanitize if built, else build)
 # A failure names its input; SPH_FUZZ_DUMP=K writes input K to fuzz_input.h5/.toml.
 set -euo pipefail

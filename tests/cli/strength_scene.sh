@@ -73,24 +73,28 @@ for name in sorted(glob.glob("rest/snapshot_*.h5")):
         assert rms < 0.01 * v_esc, f"{name}: RMS speed {rms} m/s, v_esc {v_esc}"
         assert np.sqrt(3 * j2).max() < 3.5e6, f"{name}: stress {np.sqrt(3 * j2).max()} Pa"
 PY
+# refused OUT FRAGMENT... -- COMMAND...: the command fails, and OUT (its standard error)
+# holds every fragment.
+refused() {
+  local out=$1; shift
+  local parts=()
+  while [ "$1" != "--" ]; do parts+=("$1"); shift; done
+  shift
+  set +e
+  "$@" 2> "$out"
+  local rc=$?
+  set -e
+  [ "$rc" -ne 0 ] || { echo "FAIL: ran: $*"; exit 1; }
+  for part in "${parts[@]}"; do
+    grep -qF -- "$part" "$out" || { echo "FAIL: message lacks '$part': $(cat "$out")"; exit 1; }
+  done
+}
 # A solid parameter must be a finite number: nan is refused naming the material and key.
-set +e
-"$SPHRUN" solid.toml --ic body.h5 --out bad --set materials.103.yield_strength=nan 2> bad.txt
-rc=$?
-set -e
-[ "$rc" -ne 0 ] || { echo "FAIL: a yield strength of nan ran"; exit 1; }
-for part in "[materials.103]" "key 'yield_strength': expected a finite number"; do
-  grep -qF -- "$part" bad.txt || { echo "FAIL: message lacks '$part': $(cat bad.txt)"; exit 1; }
-done
+refused bad.txt "[materials.103]" "key 'yield_strength': expected a finite number" -- \
+  "$SPHRUN" solid.toml --ic body.h5 --out bad --set materials.103.yield_strength=nan
 # A solid without the parameters of the scene's yield model (iron has no Collins et al. set):
 # refused, naming the material and the keys it lacks.
 "$ICGEN" body --radius 10 --layer iron --particles 200 -o iron.h5 2>/dev/null
-set +e
-"$SPHRUN" solid.toml --ic iron.h5 --out bad2 --set 'strength.yield_model="collins"' 2> bad2.txt
-rc=$?
-set -e
-[ "$rc" -ne 0 ] || { echo "FAIL: iron without Collins parameters ran"; exit 1; }
-for part in "material 100 (iron)" "cohesion_intact"; do
-  grep -qF -- "$part" bad2.txt || { echo "FAIL: message lacks '$part': $(cat bad2.txt)"; exit 1; }
-done
+refused bad2.txt "material 100 (iron)" "cohesion_intact" -- \
+  "$SPHRUN" solid.toml --ic iron.h5 --out bad2 --set 'strength.yield_model="collins"'
 echo "strength_scene: ok"

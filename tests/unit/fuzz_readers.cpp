@@ -37,8 +37,10 @@ std::size_t inputs(std::size_t fallback) {
 
 // SPH_FUZZ_FIRST=K: inputs before K are drawn (the stream stays the same) but not read, so
 // that scripts/fuzz.sh can spread a long run over processes. HDF5 1.10 does not recover all
-// of its state from thousands of damaged files in one process (after ~10^4 a stack smash in
-// its H5T__bit_get_d; any one of those files alone is refused cleanly, as a program reads it).
+// of its state from damaged files read one after another in one process: a stack smash in
+// its H5T__bit_get_d, at a point that varies from run to run (seen after 64 files, inputs
+// 7700-7763, and after ~10^4); any one of those files alone is refused cleanly, as a program
+// reads it.
 std::size_t first_input(std::size_t fallback = 0) {
   const char* e = std::getenv("SPH_FUZZ_FIRST");
   return e ? static_cast<std::size_t>(std::strtoull(e, nullptr, 10)) : fallback;
@@ -127,9 +129,9 @@ TEST(FuzzReaders, MutatedSnapshotsAreReadOrRefusedWithTheFileNamed) {
   const sph::test::TempDir dir;
   std::mt19937_64 rng(20261224);
   std::size_t accepted = 0, refused = 0;
-  // Inputs 3000-3999 by default (1000 files in one process, well below the ~1800 after which
-  // HDF5's own state was seen to fail, above): input 3882 hung the reader before open_group
-  // (a loop over a garbage attribute count).
+  // Inputs 3000-3999 by default (1000 files, a range over which HDF5's state never failed
+  // here, above): input 3882 hung the reader before open_group (a loop over a garbage
+  // attribute count).
   const std::size_t first = first_input(3000);
   const std::size_t n = inputs(4000);
   for (std::size_t t = 0; t < n; ++t) {

@@ -433,12 +433,9 @@ StrengthStats run(Particles& p, tree::NeighbourSearch& search, const StrengthCon
             sxy += w * sj(0, 1), sxz += w * sj(0, 2), syz += w * sj(1, 2);
             weight += w;
           }
-          Eigen::Matrix3d& out = smooth[i];
-          out << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
-          if (weight > 0)
-            out /= weight;
-          else
-            out = R[i];  // no solid within H_i (itself not among the candidates)
+          // weight > 0: i is among its own candidates (W(0) > 0).
+          smooth[i] << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
+          smooth[i] /= weight;
         }
       }
     }
