@@ -1,9 +1,9 @@
-// Self-gravity benchmark (sph/gravity/gravity.hpp): for 1e5 and 1e6 particles (a uniform
-// sphere, and a two-body set-up: spheres of mass 0.9 and 0.1 touching), theta in
-// {0.3, 0.5, 0.7, 0.9}: RMS relative acceleration error against direct summation on a random
-// sample of 1000 particles, interactions per particle, and time per particle (wall and CPU).
-// Wendland C2 softening with h from the mean density (eta 1.487). G = M = R = 1.
-// Usage: bench_gravity [max_n]   (default 1000000)
+// Self-gravity benchmark (sph/gravity/gravity.hpp): for 1e4, 1e5 and 1e6 particles (a uniform
+// sphere, and a two-body set-up: spheres of mass 0.9 and 0.1 touching), the tree at theta in
+// {0.3, 0.5, 0.7, 0.9} and the fmm at orders 2-6 and theta 0.4-0.7: RMS relative acceleration error
+// against direct summation on a random sample of 1000 particles, interactions per particle, and
+// time per particle (wall and CPU). Wendland C2 softening with h from the mean density (eta 1.487).
+// G = M = R = 1. Usage: bench_gravity [max_n]   (default 1000000)
 #include <omp.h>
 
 #include <chrono>
@@ -28,8 +28,7 @@ using namespace sph::gravity;
 constexpr double pi = 3.14159265358979323846;
 
 double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 double cpu() {
   timespec t{};
@@ -94,10 +93,34 @@ void run(bool two_body, std::size_t n) {
     ref[static_cast<std::size_t>(s)] = {ax, ay, az};
   }
   std::vector<double> ax(n), ay(n), az(n), pot(n);
+  std::vector<GravityConfig> configs;
   for (const double theta : {0.3, 0.5, 0.7, 0.9}) {
     GravityConfig cfg;
-    cfg.G = 1.0;
     cfg.theta = theta;
+    configs.push_back(cfg);
+  }
+  struct Fmm {
+    int order;
+    double theta;
+    std::uint32_t leaf;
+  };
+  for (const Fmm f : std::vector<Fmm>{{3, 0.5, 64},
+                                      {4, 0.4, 64},
+                                      {4, 0.5, 32},
+                                      {4, 0.5, 64},
+                                      {4, 0.5, 128},
+                                      {4, 0.6, 64},
+                                      {5, 0.6, 64},
+                                      {6, 0.7, 64}}) {
+    GravityConfig cfg;
+    cfg.mode = GravityMode::fmm;
+    cfg.order = f.order;
+    cfg.theta = f.theta;
+    cfg.fmm_leaf_size = f.leaf;
+    configs.push_back(cfg);
+  }
+  for (GravityConfig cfg : configs) {
+    cfg.G = 1.0;
     const double t0 = now(), c0 = cpu();
     const GravityResult r = compute_gravity(x, m, h, cfg, sph::Vec3Span{ax, ay, az}, pot);
     const double wall = now() - t0, cputime = cpu() - c0;
@@ -109,12 +132,18 @@ void run(bool two_body, std::size_t n) {
       e2 += (d0 * d0 + d1 * d1 + d2 * d2) / (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
     }
     const double nn = static_cast<double>(n);
-    std::printf("%-9s %8zu %5.1f | %9.2e | %7.0f %7.0f | %7.3f %7.3f %7.3f | %8.2f %8.2f | %8.3g\n",
-                two_body ? "two-body" : "sphere", n, theta,
-                std::sqrt(e2 / static_cast<double>(sample.size())),
-                static_cast<double>(r.particle_interactions) / nn,
-                static_cast<double>(r.multipole_interactions) / nn, r.seconds_tree, r.seconds_walk,
-                wall, 1e6 * wall / nn, 1e6 * cputime / nn, nn / cputime);
+    char solver[16];
+    if (cfg.mode == GravityMode::fmm)
+      std::snprintf(solver, sizeof solver, "fmm%d/%u", cfg.order, cfg.fmm_leaf_size);
+    else
+      std::snprintf(solver, sizeof solver, "tree");
+    std::printf(
+        "%-9s %8zu %-9s %5.2f | %9.2e | %7.0f %7.0f | %7.3f %7.3f %7.3f | %8.2f %8.2f | %8.3g\n",
+        two_body ? "two-body" : "sphere", n, solver, cfg.theta,
+        std::sqrt(e2 / static_cast<double>(sample.size())),
+        static_cast<double>(r.particle_interactions) / nn,
+        static_cast<double>(r.multipole_interactions) / nn, r.seconds_tree, r.seconds_walk, wall,
+        1e6 * wall / nn, 1e6 * cputime / nn, nn / cputime);
   }
 }
 }  // namespace
@@ -128,13 +157,15 @@ int main(int argc, char** argv) {
               "gcc " __VERSION__
 #endif
   );
-  std::printf("RMS = RMS relative |a| error vs direct on 1000 random particles; ngb/mp = direct and\n"
-              "multipole interactions per particle; tree/walk/total in s (wall); us/p = wall and\n"
-              "CPU microseconds per particle; p/cs = particles per CPU-second\n");
-  std::printf("%-9s %8s %5s | %9s | %7s %7s | %7s %7s %7s | %8s %8s | %8s\n", "set-up", "N",
-              "theta", "RMS", "direct", "mp", "tree", "walk", "total", "us/p", "cpu us/p",
+  std::printf(
+      "RMS = RMS relative |a| error vs direct on 1000 random particles; ngb/mp = direct and\n"
+      "multipole interactions per particle (fmm: cell pairs; fmmP/L: order P, leaf cells of L); "
+      "tree/walk/total in s (wall); us/p = wall and\n"
+      "CPU microseconds per particle; p/cs = particles per CPU-second\n");
+  std::printf("%-9s %8s %-9s %5s | %9s | %7s %7s | %7s %7s %7s | %8s %8s | %8s\n", "set-up", "N",
+              "solver", "theta", "RMS", "direct", "mp", "tree", "walk", "total", "us/p", "cpu us/p",
               "p/cs");
-  for (const std::size_t n : {std::size_t{100000}, std::size_t{1000000}}) {
+  for (const std::size_t n : {std::size_t{10000}, std::size_t{100000}, std::size_t{1000000}}) {
     if (n > max_n) continue;
     for (const bool two : {false, true}) run(two, n);
   }

@@ -63,6 +63,9 @@ int main(int argc, char** argv) {
       for (const auto& e : effects) list += (list.empty() ? "" : ", ") + e;
       std::cerr << "sphrun: effects on: " << (list.empty() ? "none (ballistic motion)" : list)
                 << "\n";
+      if (scene.self_gravity)
+        std::cerr << "sphrun: gravity solver: "
+                  << sph::gravity::describe(scene.self_gravity->solver) << "\n";
     }
     if (!resume.empty()) {
       // A resume continues DIR's run: its initial conditions and folder are fixed.

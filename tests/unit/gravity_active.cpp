@@ -80,6 +80,13 @@ TEST(GravityActive, TreeSubsetEqualsTheCallForAllBitForBit) {
   expect_subset_equals_all(cfg, true, true);
 }
 
+TEST(GravityActive, FmmSubsetEqualsTheCallForAllBitForBit) {
+  GravityConfig cfg;
+  cfg.mode = GravityMode::fmm;
+  expect_subset_equals_all(cfg, false, false);
+  expect_subset_equals_all(cfg, true, false);
+}
+
 TEST(GravityActive, DirectSubsetEqualsTheCallForAllBitForBit) {
   GravityConfig cfg;
   cfg.mode = GravityMode::direct;

@@ -33,9 +33,9 @@ namespace {
 using namespace sph;
 
 struct Momentum {
-  double dp = 0;          ///< |p(t_end) - p(0)|
-  double impulse = 0;     ///< t * sum m |a(0)|
-  double drift = 0;       ///< RunSummary::momentum_drift (relative to sum m|v|)
+  double dp = 0;       ///< |p(t_end) - p(0)|
+  double impulse = 0;  ///< t * sum m |a(0)|
+  double drift = 0;    ///< RunSummary::momentum_drift (relative to sum m|v|)
   double wall = 0;
   long steps = 0;
 };
@@ -51,11 +51,11 @@ std::array<double, 3> momentum(const Particles& p) {
 
 Momentum run_cloud(const std::string& gravity, bool hydro) {
   test::TempDir dir;
-  std::string text =
-      "[run]\nt_end = 0.1\ndt_max = 0.0025\ncheckpoint_every = 0\n" + gravity;
+  std::string text = "[run]\nt_end = 0.1\ndt_max = 0.0025\ncheckpoint_every = 0\n" + gravity;
   if (hydro)
-    text += "[hydro]\nkernel = \"cubic_spline\"\neta = 1.2348\n"
-            "[artificial_viscosity]\nalpha = 1.0\nbeta = 2.0\n";
+    text +=
+        "[hydro]\nkernel = \"cubic_spline\"\neta = 1.2348\n"
+        "[artificial_viscosity]\nalpha = 1.0\nbeta = 2.0\n";
   scene::Scene scene = scene::parse_scene(text, "momentum.toml", dir.path().string());
   scene.run.output_dir = dir.file("out");
   icgen::RandomCloudSpec spec;
@@ -96,14 +96,32 @@ const char* kDirect =
 TEST(GravityRuns, TreeMomentumWithinForceErrorBound) {
   const Momentum tree = run_cloud(kTree, false);
   const Momentum direct = run_cloud(kDirect, false);
-  std::printf("N-body cloud, 3000 particles, %ld steps: tree |dp| / (t sum m|a|) = %.2e "
-              "(bound 1e-3), drift vs sum m|v| %.2e, %.2f s wall; direct %.2e, drift %.2e, "
-              "%.2f s wall\n",
-              tree.steps, tree.dp / tree.impulse, tree.drift, tree.wall,
-              direct.dp / direct.impulse, direct.drift, direct.wall);
+  std::printf(
+      "N-body cloud, 3000 particles, %ld steps: tree |dp| / (t sum m|a|) = %.2e "
+      "(bound 1e-3), drift vs sum m|v| %.2e, %.2f s wall; direct %.2e, drift %.2e, "
+      "%.2f s wall\n",
+      tree.steps, tree.dp / tree.impulse, tree.drift, tree.wall, direct.dp / direct.impulse,
+      direct.drift, direct.wall);
   EXPECT_LT(tree.dp / tree.impulse, 1e-3);
   EXPECT_GT(tree.dp / tree.impulse, direct.dp / direct.impulse);  // the tree's asymmetry shows
   EXPECT_LT(direct.drift, 1e-12);
+}
+
+// The fmm's cell-cell forces are mutual and antisymmetric (sph/gravity/expansion.hpp): a run
+// conserves momentum to round-off, as direct summation does (the same 1e-12), with the scene
+// keys of the fmm (mode, expansion_order, opening_angle, leaf_cell_size) read from the scene.
+TEST(GravityRuns, FmmMomentumToRoundOff) {
+  const Momentum fmm = run_cloud(
+      "[self_gravity]\nmode = \"fmm\"\nexpansion_order = 3\nopening_angle = 0.6\n"
+      "leaf_cell_size = 32\nsoftening = 0.02\ngravitational_constant = 1.0\n",
+      false);
+  const Momentum tree = run_cloud(kTree, false);
+  std::printf(
+      "N-body cloud, 3000 particles, %ld steps: fmm |dp| / (t sum m|a|) = %.2e, drift "
+      "vs sum m|v| %.2e, %.2f s wall (tree %.2e)\n",
+      fmm.steps, fmm.dp / fmm.impulse, fmm.drift, fmm.wall, tree.dp / tree.impulse);
+  EXPECT_LT(fmm.drift, 1e-12);
+  EXPECT_LT(fmm.dp / fmm.impulse, 1e-3 * tree.dp / tree.impulse);
 }
 
 TEST(GravityRuns, TreeMomentumWithHydro) {
@@ -111,9 +129,10 @@ TEST(GravityRuns, TreeMomentumWithHydro) {
       "[self_gravity]\nmode = \"tree\"\nopening_angle = 0.5\nsoftening = \"kernel\"\n"
       "gravitational_constant = 1.0\n",
       true);
-  std::printf("hydro + tree gravity cloud, 3000 particles, %ld steps: |dp| / (t sum m|a|) = "
-              "%.2e (bound 1e-3), drift vs sum m|v| %.2e, %.2f s wall\n",
-              tree.steps, tree.dp / tree.impulse, tree.drift, tree.wall);
+  std::printf(
+      "hydro + tree gravity cloud, 3000 particles, %ld steps: |dp| / (t sum m|a|) = "
+      "%.2e (bound 1e-3), drift vs sum m|v| %.2e, %.2f s wall\n",
+      tree.steps, tree.dp / tree.impulse, tree.drift, tree.wall);
   EXPECT_LT(tree.dp / tree.impulse, 1e-3);
 }
 

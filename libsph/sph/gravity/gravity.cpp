@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "sph/core/error.hpp"
+#include "sph/gravity/fmm.hpp"
 #include "sph/gravity/softening.hpp"
 #include "sph/kernels/kernel_dispatch.hpp"
 #include "sph/tree/compact.hpp"
@@ -245,6 +247,22 @@ inline std::size_t split_near(const Sinks& p, std::uint32_t i, const Sources& sr
   return tree::compact_between(v, n, -2.0, 0.0, w.idx.data());
 }
 
+// Sink i against its near list (split into Newtonian and softened pairs, with the grad-h
+// terms) and its far list, the particle-particle part of both tree and fmm; returns the
+// number of softened pairs.
+template <SofteningKind S, PairSoftening P, class C>
+inline std::size_t sum_particle_pairs(const Sinks& p, std::uint32_t i, const Sources& src,
+                                      NearScratch& near, const PointSources& far, double& ax,
+                                      double& ay, double& az, double& phi) {
+  const std::size_t m_in = split_near(p, i, src, near, ax, ay, az, phi);
+  const Sources& in = near.inside;
+  near.inside.gather(src, near.idx.data(), m_in, with_grad_h<C>);
+  sum_near<S, P, C>(p, i, in.x.data(), in.y.data(), in.z.data(), in.m.data(), in.H.data(),
+                    in.Hw.data(), in.zo.data(), in.id.data(), m_in, ax, ay, az, phi);
+  sum_far(p.x[i], p.y[i], p.z[i], far, ax, ay, az, phi);
+  return m_in;
+}
+
 // sum_{j != i} m_j d phi(r_ij, H_i)/dH_i over a contiguous source list (zero beyond H_i).
 template <SofteningKind S>
 inline double sum_dphi_dH(double xi, double yi, double zi, double Hi, std::uint32_t i,
@@ -391,9 +409,20 @@ void check_sizes(std::size_t n, std::span<const double> mass, std::span<const do
   if (!pot.empty() && pot.size() != n) bad("potential", pot.size(), n);
   if (!prev.x.empty() && (prev.x.size() != n || prev.y.size() != n || prev.z.size() != n))
     bad("previous acceleration", prev.x.size(), n);
-  if (cfg.mode == GravityMode::tree && !(cfg.theta > 0))
+  if (cfg.mode != GravityMode::direct && !(cfg.theta > 0))
     throw InputError("gravity",
                      "opening angle theta = " + std::to_string(cfg.theta) + " must be positive");
+  if (cfg.mode == GravityMode::fmm && !(cfg.theta < 1))
+    throw InputError("gravity", "the fmm's opening angle theta = " + std::to_string(cfg.theta) +
+                                    " must be below 1 (cells would overlap their expansions)");
+  if (cfg.mode == GravityMode::fmm && cfg.relative_alpha > 0)
+    throw InputError("gravity",
+                     "the fmm takes no relative opening criterion (relative_criterion = " +
+                         std::to_string(cfg.relative_alpha) + "): use the opening angle");
+  if (cfg.mode == GravityMode::fmm && (cfg.order < fmm::min_order || cfg.order > fmm::max_order))
+    throw InputError("gravity", "expansion order " + std::to_string(cfg.order) + " must be " +
+                                    std::to_string(fmm::min_order) + " to " +
+                                    std::to_string(fmm::max_order));
   if (cfg.softening == SofteningKind::fixed && !(cfg.epsilon >= 0))
     throw InputError(
         "gravity", "softening epsilon = " + std::to_string(cfg.epsilon) + " must be non-negative");
@@ -648,14 +677,7 @@ GravityResult tree_gravity(const Inputs& in, std::span<double> zo_out, const Gra
         if (!in.is_active(i)) continue;
         ++sinks;
         double ax = 0, ay = 0, az = 0, phi = 0;
-        const std::size_t m_in = split_near(p, i, src, near, ax, ay, az, phi);
-        const Sources& in_ = near.inside;
-        near.inside.gather(src, near.idx.data(), m_in, with_grad_h<C>);
-        sum_near<S, P, C>(p, i, in_.x.data(), in_.y.data(), in_.z.data(), in_.m.data(),
-                          in_.H.data(), in_.Hw.data(), in_.zo.data(), in_.id.data(), m_in, ax, ay,
-                          az, phi);
-        n_soft += m_in;
-        sum_far(x.x[i], x.y[i], x.z[i], far, ax, ay, az, phi);
+        n_soft += sum_particle_pairs<S, P, C>(p, i, src, near, far, ax, ay, az, phi);
         sum_multipoles(x.x[i], x.y[i], x.z[i], mp, ax, ay, az, phi);
         acc.x[i] = G * ax;
         acc.y[i] = G * ay;
@@ -677,10 +699,97 @@ GravityResult tree_gravity(const Inputs& in, std::span<double> zo_out, const Gra
   return res;
 }
 
+// The fast multipole method (sph/gravity/fmm.hpp): the far field from the cells' expansions,
+// then each leaf against the leaves the walk left near it, particle by particle, with the same
+// split into Newtonian and softened pairs (and grad-h terms) as the tree walk.
+template <SofteningKind S, PairSoftening P, class C>
+GravityResult fmm_gravity(const Inputs& in, std::span<double> zo_out, const GravityConfig& cfg,
+                          Vec3Span acc, std::span<double> pot) {
+  GravityResult res;
+  const ConstVec3Span x = in.x;
+  const std::size_t n = x.x.size();
+  if (n == 0) return res;
+  double t0 = now();
+  tree::Octree own;
+  tree::Octree& t = in.shared_tree ? *in.shared_tree : own;
+  if (in.shared_tree)
+    t.update_radius(in.reach, 1.0);
+  else
+    t.build(x, in.reach, 1.0, cfg.leaf_size);
+  res.seconds_tree = now() - t0;
+  if constexpr (with_grad_h<C>) {
+    t0 = now();
+    const std::vector<tree::Node> groups = tree::split_mixed_groups(
+        tree::group_nodes(t, cfg.group_size), x, in.reach, 1.0, cfg.group_split_ratio);
+    zeta_pass<S>(in, t, groups, zo_out);
+    res.seconds_grad_h = now() - t0;
+  }
+  t0 = now();
+  const fmm::FarField far_field =
+      fmm::far_field(t, x, in.mass, cfg.theta, cfg.order, cfg.fmm_leaf_size, in.active);
+  const auto& nodes = t.nodes();
+  const auto& leaves = far_field.near.cells;
+  const fmm::NearLists& near_lists = far_field.near;
+  const Sinks p = in.sinks();
+  const double G = cfg.G;
+  std::uint64_t n_near = 0, n_far = 0, n_soft = 0;
+  std::vector<double> phi_all(n, 0.0);
+  const auto nl = static_cast<std::int64_t>(leaves.size());
+#pragma omp parallel reduction(+ : n_near, n_far, n_soft)
+  {
+    Sources src;
+    NearScratch near;
+    PointSources far;
+#pragma omp for schedule(dynamic, 8)
+    for (std::int64_t ll = 0; ll < nl; ++ll) {
+      const auto l = static_cast<std::size_t>(ll);
+      const tree::Node& leaf = nodes[leaves[l]];
+      if (!tree::any_marked(leaf, in.active)) continue;
+      src.clear();
+      far.clear();
+      for (std::uint32_t e = near_lists.near_offset[l]; e < near_lists.near_offset[l + 1]; ++e) {
+        const tree::Node& nd = nodes[near_lists.near_cell[e]];
+        const double gap2 = box_gap2(nd, leaf);
+        const double hs = std::max(nd.h_max, leaf.h_max);
+        if (gap2 > 0 && gap2 >= hs * hs)  // every pair beyond both supports: Newtonian
+          far.add(p, nd.first, nd.last);
+        else
+          src.add(p, nd.first, nd.last, with_grad_h<C>);
+      }
+      std::uint64_t sinks = 0;
+      for (std::uint32_t i = leaf.first; i < leaf.last; ++i) {
+        if (!in.is_active(i)) continue;
+        ++sinks;
+        double ax = 0, ay = 0, az = 0, phi = 0;
+        n_soft += sum_particle_pairs<S, P, C>(p, i, src, near, far, ax, ay, az, phi);
+        acc.x[i] = G * (ax + far_field.ax[i]);
+        acc.y[i] = G * (ay + far_field.ay[i]);
+        acc.z[i] = G * (az + far_field.az[i]);
+        const double phi_i = G * (phi + far_field.phi[i]);
+        if (!pot.empty()) pot[i] = phi_i;
+        phi_all[i] = phi_i;
+      }
+      n_near += sinks * src.size();
+      n_far += sinks * far.size();
+    }
+  }
+  // The potential energy in particle order (independent of the thread count).
+  double energy = 0;
+  for (std::size_t i = 0; i < n; ++i) energy += 0.5 * in.mass[i] * phi_all[i];
+  res.seconds_walk = now() - t0;
+  res.potential_energy = energy;
+  res.particle_interactions = n_near + n_far;
+  res.near_interactions = n_near;
+  res.softened_interactions = n_soft;
+  res.multipole_interactions = far_field.cell_interactions;
+  return res;
+}
+
 template <SofteningKind S, PairSoftening P, class C>
 GravityResult dispatch_mode(const Inputs& in, std::span<double> zo, const GravityConfig& cfg,
                             Vec3Span acc, std::span<double> pot, ConstVec3Span prev) {
   if (cfg.mode == GravityMode::direct) return direct<S, P, C>(in, zo, cfg.G, acc, pot);
+  if (cfg.mode == GravityMode::fmm) return fmm_gravity<S, P, C>(in, zo, cfg, acc, pot);
   return tree_gravity<S, P, C>(in, zo, cfg, acc, pot, prev);
 }
 
@@ -753,6 +862,23 @@ GravityResult compute_gravity(ConstVec3Span position, std::span<const double> ma
                                                       previous_acc);
   return dispatch_pair<SofteningKind::wendland_c2>(in, zo, config, acc_out, potential_out,
                                                    previous_acc);
+}
+
+std::string describe(const GravityConfig& config) {
+  char text[160];
+  switch (config.mode) {
+    case GravityMode::direct:
+      return "direct summation";
+    case GravityMode::fmm:
+      std::snprintf(text, sizeof text, "fmm, order %d, opening angle %g, leaf cells of %u",
+                    config.order, config.theta, config.fmm_leaf_size);
+      return text;
+    case GravityMode::tree:
+      break;
+  }
+  std::snprintf(text, sizeof text, "tree, opening angle %g%s", config.theta,
+                config.relative_alpha > 0 ? " and relative criterion" : "");
+  return text;
 }
 
 double plummer_equivalent_softening(const GravityConfig& config, double h) {

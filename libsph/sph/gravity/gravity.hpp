@@ -53,6 +53,7 @@
 // and zeta alike, so that the force is the gradient of the E reported.
 #include <cstdint>
 #include <span>
+#include <string>
 
 #include "sph/core/constants.hpp"
 #include "sph/core/particles.hpp"
@@ -61,7 +62,10 @@
 
 namespace sph::gravity {
 
-enum class GravityMode { direct, tree };
+/// direct: all pairs; tree: Barnes-Hut walk per sink group with quadrupoles (above); fmm: the
+/// fast multipole method, cell-cell expansions of order `order` (sph/gravity/fmm.hpp), the
+/// same near field.
+enum class GravityMode { direct, tree, fmm };
 
 enum class SofteningKind {
   fixed,         ///< one Plummer-equivalent epsilon: Wendland C2 shape with H = 3 epsilon
@@ -83,6 +87,11 @@ struct GravityConfig {
   /// Geometric opening angle. 0.5 gives an RMS relative acceleration error below 1e-3 on a
   /// uniform sphere, a Plummer sphere and two separated bodies (tests/validation/gravity.cpp).
   double theta = 0.5;
+  /// Expansion order of the fmm mode (multipoles and local expansions; 1 to 6).
+  int order = 4;
+  /// The fmm's leaf cells: tree nodes of at most this many particles (summed pair by pair
+  /// with their near cells; larger cells mean fewer cell-cell interactions, more pairs).
+  std::uint32_t fmm_leaf_size = 64;
   /// Relative (acceleration-based) criterion, GADGET-2's ErrTolForceAcc; 0 = off.
   double relative_alpha = 0.0;
   SofteningKind softening = SofteningKind::wendland_c2;
@@ -139,6 +148,10 @@ GravityResult compute_gravity(ConstVec3Span position, std::span<const double> ma
                               ConstVec3Span previous_acc = {}, const GradHTerms& grad_h = {},
                               tree::Octree* tree = nullptr,
                               std::span<const std::uint8_t> active = {});
+
+/// The solver in words, for run reports: "tree, opening angle 0.5", "fmm, order 4, opening
+/// angle 0.6, leaf cells of 64", "direct summation".
+std::string describe(const GravityConfig& config);
 
 /// Plummer-equivalent softening length of particle i's softening (same central potential
 /// -G m / epsilon): epsilon = H/3 for Wendland C2, H/2.8 for the cubic spline (central

@@ -25,14 +25,18 @@ struct GravityConfig {
 
 template <class Keys>
 void declare_keys(Keys& k, GravityConfig& c) {
-  k.parsed("mode", c.solver.mode, "\"tree\" or \"direct\"",
+  k.parsed("mode", c.solver.mode, "\"tree\", \"fmm\" or \"direct\"",
            [](const std::string& t) -> std::optional<gravity::GravityMode> {
              if (t == "tree") return gravity::GravityMode::tree;
+             if (t == "fmm") return gravity::GravityMode::fmm;
              if (t == "direct") return gravity::GravityMode::direct;
              return std::nullopt;
            });
   k.positive("opening_angle", c.solver.theta);
   k.number("relative_criterion", c.solver.relative_alpha);
+  k.integer("expansion_order", c.solver.order, 1, 6, "1 to 6 (the fmm's expansion order)");
+  k.integer("leaf_cell_size", c.solver.fmm_leaf_size, 1, 1 << 20,
+            "1 to 1048576 (particles in the fmm's leaf cells)");
   // "kernel", or a fixed softening length in m.
   k.length_or_word("softening", c.solver.epsilon, "kernel", c.kernel_softening);
   k.positive("gravitational_constant", c.solver.G);

@@ -1,0 +1,53 @@
+#pragma once
+// The far field of the fast multipole method (Dehnen 2000, 2002) over the step's octree: the
+// cells' multipoles to order P about their centres of mass, a dual-tree walk that pairs cells
+// (mutual: each pair is found once, both cells receive their share), cell-cell interactions
+// (M2L) into local expansions, local-to-local down the tree and evaluation at the particles.
+// What the walk leaves are pairs of leaves, summed particle by particle (with the softening
+// and grad-h terms) by the caller, gravity.cpp.
+//
+// Two cells A, B are well separated, and interact through their expansions, when
+//   b_A + b_B < theta |z_A - z_B|   (Dehnen 2002, eq. 13; b the radius about the centre z of
+//                                     a sphere holding the cell's particles)
+// and their boxes are farther apart than the largest support among both (the Newtonian
+// expansion is then exact in the softening and no grad-h pair term is missed). Otherwise the
+// cell with the larger b is split (ties: the lower node index), until two leaves remain.
+//
+// Determinism: the walk is serial and its pair lists are in walk order; each cell then sums
+// its own list in that order, so the result does not depend on the thread count.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "sph/core/particles.hpp"
+#include "sph/tree/octree.hpp"
+
+namespace sph::gravity::fmm {
+
+/// Highest and lowest expansion order offered (the order of the multipoles and of the local
+/// expansions; the force error falls roughly as theta^order).
+inline constexpr int min_order = 1, max_order = 6;
+
+/// The leaf-cell pairs left to the particle sums: `cells` the leaf cells (node indices, in
+/// particle order); the cells near cells[l] are near_cell[near_offset[l] .. near_offset[l+1])
+/// (node indices), itself among them.
+struct NearLists {
+  std::vector<std::uint32_t> cells, near_offset, near_cell;
+};
+
+struct FarField {
+  NearLists near;
+  std::vector<double> ax, ay, az, phi;  ///< per particle, without G (zero if inactive)
+  std::uint64_t cell_interactions = 0;  ///< M2L pairs (each counted once, as mutual)
+  double seconds_walk = 0, seconds_expansions = 0;
+};
+
+/// The far field of every particle marked in `active` (empty: all) with expansion order
+/// `order` in [min_order, max_order]. The fmm's leaf cells are the tree's nodes of at most
+/// `leaf_size` particles (or its leaves). The tree must be built over `position` with the
+/// particles' reach as its radius (factor 1), as gravity.cpp builds it.
+FarField far_field(const tree::Octree& tree, ConstVec3Span position, std::span<const double> mass,
+                   double theta, int order, std::uint32_t leaf_size,
+                   std::span<const std::uint8_t> active);
+
+}  // namespace sph::gravity::fmm
