@@ -6,6 +6,7 @@
 // G = M = R = 1. Usage: bench_gravity [max_n]   (default 1000000)
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -103,6 +104,7 @@ void run(bool two_body, std::size_t n) {
     int order;
     double theta;
     std::uint32_t leaf;
+    double accuracy = 0;
   };
   for (const Fmm f : std::vector<Fmm>{{3, 0.5, 64},
                                       {4, 0.4, 64},
@@ -111,36 +113,52 @@ void run(bool two_body, std::size_t n) {
                                       {4, 0.5, 128},
                                       {4, 0.6, 64},
                                       {5, 0.6, 64},
-                                      {6, 0.7, 64}}) {
+                                      {6, 0.7, 64},
+                                      {4, 0.8, 64, 1e-2},
+                                      {4, 0.8, 64, 1e-3},
+                                      {5, 0.8, 64, 1e-3}}) {
     GravityConfig cfg;
     cfg.mode = GravityMode::fmm;
     cfg.order = f.order;
     cfg.theta = f.theta;
     cfg.fmm_leaf_size = f.leaf;
+    cfg.accuracy = f.accuracy;
     configs.push_back(cfg);
   }
+  // The accuracy criterion's previous accelerations: the first solve's (the tree at 0.3).
+  std::vector<double> px, py, pz;
   for (GravityConfig cfg : configs) {
     cfg.G = 1.0;
+    const sph::ConstVec3Span prev =
+        cfg.accuracy > 0 ? sph::ConstVec3Span{px, py, pz} : sph::ConstVec3Span{};
     const double t0 = now(), c0 = cpu();
-    const GravityResult r = compute_gravity(x, m, h, cfg, sph::Vec3Span{ax, ay, az}, pot);
+    const GravityResult r = compute_gravity(x, m, h, cfg, sph::Vec3Span{ax, ay, az}, pot, prev);
+    if (px.empty()) px = ax, py = ay, pz = az;
     const double wall = now() - t0, cputime = cpu() - c0;
     double e2 = 0;
+    std::vector<double> errors(sample.size());
     for (std::size_t s = 0; s < sample.size(); ++s) {
       const std::size_t i = sample[s];
       const auto& a = ref[s];
       const double d0 = ax[i] - a[0], d1 = ay[i] - a[1], d2 = az[i] - a[2];
-      e2 += (d0 * d0 + d1 * d1 + d2 * d2) / (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+      const double rel2 = (d0 * d0 + d1 * d1 + d2 * d2) / (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+      e2 += rel2;
+      errors[s] = std::sqrt(rel2);
     }
+    std::sort(errors.begin(), errors.end());
+    const double p99 = errors[errors.size() * 99 / 100];
     const double nn = static_cast<double>(n);
-    char solver[16];
+    char solver[32];
     if (cfg.mode == GravityMode::fmm)
-      std::snprintf(solver, sizeof solver, "fmm%d/%u", cfg.order, cfg.fmm_leaf_size);
+      std::snprintf(solver, sizeof solver, cfg.accuracy > 0 ? "fmm%d/%u/a%.0e" : "fmm%d/%u",
+                    cfg.order, cfg.fmm_leaf_size, cfg.accuracy);
     else
       std::snprintf(solver, sizeof solver, "tree");
     std::printf(
-        "%-9s %8zu %-9s %5.2f | %9.2e | %7.0f %7.0f | %7.3f %7.3f %7.3f | %8.2f %8.2f | %8.3g\n",
+        "%-9s %8zu %-15s %5.2f | %9.2e %9.2e | %7.0f %7.0f | %7.3f %7.3f %7.3f | %8.2f %8.2f | "
+        "%8.3g\n",
         two_body ? "two-body" : "sphere", n, solver, cfg.theta,
-        std::sqrt(e2 / static_cast<double>(sample.size())),
+        std::sqrt(e2 / static_cast<double>(sample.size())), p99,
         static_cast<double>(r.particle_interactions) / nn,
         static_cast<double>(r.multipole_interactions) / nn, r.seconds_tree, r.seconds_walk, wall,
         1e6 * wall / nn, 1e6 * cputime / nn, nn / cputime);
@@ -158,13 +176,15 @@ int main(int argc, char** argv) {
 #endif
   );
   std::printf(
-      "RMS = RMS relative |a| error vs direct on 1000 random particles; ngb/mp = direct and\n"
-      "multipole interactions per particle (fmm: cell pairs; fmmP/L: order P, leaf cells of L); "
+      "RMS, p99 = RMS and 99th percentile of the relative |a| error vs direct on 1000 random "
+      "particles; ngb/mp = direct and\n"
+      "multipole interactions per particle (fmm: cell pairs; fmmP/L: order P, leaf cells of L, aE: "
+      "accuracy E); "
       "tree/walk/total in s (wall); us/p = wall and\n"
       "CPU microseconds per particle; p/cs = particles per CPU-second\n");
-  std::printf("%-9s %8s %-9s %5s | %9s | %7s %7s | %7s %7s %7s | %8s %8s | %8s\n", "set-up", "N",
-              "solver", "theta", "RMS", "direct", "mp", "tree", "walk", "total", "us/p", "cpu us/p",
-              "p/cs");
+  std::printf("%-9s %8s %-15s %5s | %9s %9s | %7s %7s | %7s %7s %7s | %8s %8s | %8s\n", "set-up",
+              "N", "solver", "theta", "RMS", "p99", "direct", "mp", "tree", "walk", "total", "us/p",
+              "cpu us/p", "p/cs");
   for (const std::size_t n : {std::size_t{10000}, std::size_t{100000}, std::size_t{1000000}}) {
     if (n > max_n) continue;
     for (const bool two : {false, true}) run(two, n);

@@ -15,8 +15,9 @@ Cases and error measures (issue 8):
             radius as the peak of the shell-mean density (100 shells on [0, 0.5], parabola
             through the top three), which depends on which shell the few densest particles
             fall in; energy: |E_tot(t_end) - E_tot(0)| / E_tot(0) from diagnostics.tsv.
-  gravity   RMS relative acceleration error against direct summation per opening angle
-            (bench_gravity: uniform sphere and a 0.9 + 0.1 two-body set-up).
+  gravity   RMS relative acceleration error against direct summation per solver and setting
+            (bench_gravity: uniform sphere and a 0.9 + 0.1 two-body set-up; the tree per
+            opening angle, the fmm per order, opening angle, leaf cells and accuracy).
   planet    icgen body --relax (iron core 30%, granite mantle, Mars mass): RMS speed / v_esc
             after a fixed number of dynamical times, and the worst shell's density error
             against the hydrostatic profile (icgen's relax report).
@@ -311,18 +312,22 @@ class Study:
         rows = 0
         for l in lines:
             parts = [p for p in l.replace("|", " ").split()]
-            if len(parts) >= 12 and parts[0] in ("sphere", "two-body"):
+            if len(parts) >= 14 and parts[0] in ("sphere", "two-body"):
+                # set-up N solver theta RMS p99 direct mp tree walk total us/p cpu-us/p p/cs
                 try:
-                    setup, nn, theta, rms = parts[0], int(parts[1]), float(parts[2]), float(parts[3])
-                    total = float(parts[8])
-                    cpu_us = float(parts[10])
+                    setup, nn, solver = parts[0], int(parts[1]), parts[2]
+                    theta, rms, p99 = float(parts[3]), float(parts[4]), float(parts[5])
+                    total = float(parts[10])
+                    cpu_us = float(parts[12])
                 except ValueError:
                     continue
-                self.row(case=f"gravity_{setup}", particles=nn, kernel="wendland_c2 softening",
-                         n_ngb=100, cfl="", opening_angle=theta, error_name="rms_accel_rel",
+                self.row(case=f"gravity_{setup}", particles=nn,
+                         kernel=f"wendland_c2 softening, {solver}", n_ngb=100, cfl="",
+                         opening_angle=theta, error_name="rms_accel_rel",
                          error_value=rms, wall_s=total, cpu_s=cpu_us * 1e-6 * nn, particle_steps=nn,
                          updates_per_s=nn / total if total > 0 else 0.0, status="ok",
-                         note=f"{parts[4]} direct + {parts[5]} multipole interactions/particle")
+                         note=f"{solver}: p99 {p99:.2e}, {parts[6]} direct + {parts[7]} "
+                              "multipole (fmm: cell-pair) interactions/particle")
                 rows += 1
         if rows == 0:
             self.note(f"gravity: bench_gravity gave no rows (rc {rc}): {self.tail(text)}")

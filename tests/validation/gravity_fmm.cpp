@@ -9,6 +9,7 @@
 //    |sum m a| / sum m |a| stays at round-off, <= 1e-12 (the tree's is ~1e-5: its bound 1e-4);
 //  - the potential energy within 1e-4 relative of direct summation (the tree's bound);
 //  - with the grad-h softening terms, the same error bound against direct summation with them;
+//  - the adaptive criterion: the RMS error below the accuracy asked for (1e-3, 1e-4);
 //  - results independent of the thread count, bit for bit (the walk is serial, each cell sums
 //    its list in walk order).
 #include <gtest/gtest.h>
@@ -77,6 +78,38 @@ TEST_P(FmmAccuracy, ErrorBoundedAndFallsWithOrderAndTheta) {
 INSTANTIATE_TEST_SUITE_P(Bodies, FmmAccuracy,
                          ::testing::Values(Body::uniform, Body::plummer, Body::two_bodies));
 
+// SWIFT's adaptive criterion (fmm.hpp) with the exact accelerations as the previous ones and a
+// loose geometric cap (theta 0.8): the error must follow the accuracy asked for, RMS below it
+// at 1e-3 and 1e-4 on every body (the estimate bounds each interaction's error relative to
+// the sink's smallest |a|; the errors of many interactions partly cancel).
+TEST_P(FmmAccuracy, AccuracyCriterionControlsTheError) {
+  const Particles p = make(GetParam(), 10000, 5 + static_cast<std::uint64_t>(GetParam()));
+  GravityConfig cfg = unit_config();
+  cfg.mode = GravityMode::direct;
+  const Solution ref = solve(p, cfg);
+  cfg.mode = GravityMode::fmm;
+  cfg.theta = 0.8;
+  const Solution loose = solve(p, cfg);
+  double previous = 1.0;
+  for (const double accuracy : {1e-2, 1e-3, 1e-4}) {
+    cfg.accuracy = accuracy;
+    const Solution s = solve(p, cfg, sph::ConstVec3Span{ref.ax, ref.ay, ref.az});
+    const double e = rms_relative_error(s, ref);
+    const auto [emax, emed] = max_median_error(s, ref);
+    std::printf(
+        "  accuracy %.0e (theta cap 0.8): RMS rel. error %.3e, max %.2e, %.1f cell pairs "
+        "and %.0f particle pairs per particle (geometric only: %.3e)\n",
+        accuracy, e, emax, static_cast<double>(s.res.multipole_interactions) / 1e4,
+        static_cast<double>(s.res.particle_interactions) / 1e4, rms_relative_error(loose, ref));
+    EXPECT_LT(e, previous) << "accuracy " << accuracy;
+    if (accuracy <= 1e-3) {
+      EXPECT_LE(e, accuracy) << "accuracy " << accuracy;
+    }
+    EXPECT_LE(momentum_ratio(p, s), 1e-12);
+    previous = e;
+  }
+}
+
 // The grad-h softening terms live in the near field, which the fmm shares with the tree: the
 // same bound against direct summation with the terms (Omega and rho of a smooth field).
 TEST(Fmm, GradHTermsAgainstDirect) {
@@ -134,6 +167,13 @@ TEST(Fmm, RejectsWhatItCannotDo) {
   EXPECT_THROW(solve(p, cfg), sph::InputError);
   cfg.order = 4;
   cfg.theta = 1.0;
+  EXPECT_THROW(solve(p, cfg), sph::InputError);
+  cfg.theta = 0.5;
+  cfg.relative_alpha = 1e-3;  // the tree's criterion
+  EXPECT_THROW(solve(p, cfg), sph::InputError);
+  cfg.relative_alpha = 0;
+  cfg.mode = GravityMode::tree;
+  cfg.accuracy = 1e-3;  // the fmm's criterion
   EXPECT_THROW(solve(p, cfg), sph::InputError);
 }
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -26,6 +27,7 @@ struct CellPair {
 struct Cells {
   enum Role : std::uint8_t { internal, leaf, below };
   std::vector<double> m, cx, cy, cz, b;
+  std::vector<double> a_min;  ///< smallest previous |a| in the cell (the adaptive criterion)
   std::vector<std::uint8_t> role;
   std::vector<std::uint32_t> leaves;  ///< the leaf cells, in particle order
   std::vector<std::int64_t> slot;     ///< position of a leaf cell in `leaves`, or -1
@@ -101,6 +103,25 @@ void centres(const tree::Octree& t, ConstVec3Span x, std::span<const double> mas
   }
 }
 
+// The smallest previous |a| of every cell, leaf cells from their particles.
+void smallest_acceleration(const tree::Octree& t, ConstVec3Span prev, Cells& c) {
+  const auto& nodes = t.nodes();
+  c.a_min.assign(nodes.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t k = nodes.size(); k-- > 0;) {
+    const tree::Node& nd = nodes[k];
+    double a = std::numeric_limits<double>::infinity();
+    if (c.role[k] == Cells::leaf) {
+      for (std::uint32_t i = nd.first; i < nd.last; ++i)
+        a = std::min(
+            a, std::sqrt(prev.x[i] * prev.x[i] + prev.y[i] * prev.y[i] + prev.z[i] * prev.z[i]));
+    } else if (c.role[k] == Cells::internal) {
+      for (std::uint32_t ch = nd.child; ch < nd.child + nd.nchild; ++ch)
+        a = std::min(a, c.a_min[ch]);
+    }
+    c.a_min[k] = a;
+  }
+}
+
 // The dual-tree walk (Dehnen 2002, sec. 3.2), recording each interacting pair once.
 struct Call {
   enum Kind : std::uint8_t { self, pair, cell_pair, leaf_pair } kind;
@@ -109,8 +130,13 @@ struct Call {
 
 class Walk {
  public:
-  Walk(const std::vector<tree::Node>& nodes, const Cells& c, double theta)
-      : nodes_(nodes), c_(c), theta2_(theta * theta) {}
+  Walk(const std::vector<tree::Node>& nodes, const Cells& c, const Opening& o)
+      : nodes_(nodes),
+        c_(c),
+        theta2_(o.theta * o.theta),
+        order_(o.order),
+        adaptive_(o.accuracy > 0 && !c.a_min.empty()),
+        limit_(o.accuracy / (8.0 * o.G)) {}
 
   /// One level of the recursion: `call`'s sub-calls and results, in order, into `out`.
   void expand(const Call& call, std::vector<Call>& out) const {
@@ -174,6 +200,13 @@ class Walk {
     const double d2 = dx * dx + dy * dy + dz * dz;
     const double bb = c_.b[a] + c_.b[b];
     if (!(bb * bb < theta2_ * d2)) return false;
+    if (adaptive_) {  // E_AB <= accuracy a_min(A) and E_BA <= accuracy a_min(B)  (fmm.hpp)
+      const double r = std::sqrt(d2);
+      double q = std::max(c_.b[a], c_.b[b]) / (bb * d2);
+      for (int k = 0; k < order_; ++k) q *= bb / r;
+      if (!(q * c_.m[b] <= limit_ * c_.a_min[a] && q * c_.m[a] <= limit_ * c_.a_min[b]))
+        return false;
+    }
     double gap2 = 0;
     for (int k = 0; k < 3; ++k) {
       const double gap = std::max({0.0, na.lo[k] - nb.hi[k], nb.lo[k] - na.hi[k]});
@@ -219,14 +252,17 @@ class Walk {
   const std::vector<tree::Node>& nodes_;
   const Cells& c_;
   double theta2_;
+  int order_;
+  bool adaptive_;
+  double limit_;  ///< accuracy / (8 G)
 };
 
 // The walk in parallel with a fixed result: the first levels of the recursion are unrolled
 // into a list of independent calls (a fixed length, not one set by the thread count), each
 // call is walked on its own, and the pairs are joined in the list's order.
-void walk(const std::vector<tree::Node>& nodes, Cells& c, double theta) {
+void walk(const std::vector<tree::Node>& nodes, Cells& c, const Opening& opening) {
   constexpr std::size_t target_calls = 1024;
-  const Walk w(nodes, c, theta);
+  const Walk w(nodes, c, opening);
   std::vector<Call> calls{{Call::self, 0, 0}}, next;
   for (bool open = true; open && calls.size() < target_calls;) {
     next.clear();
@@ -363,8 +399,8 @@ void expansions(const tree::Octree& t, ConstVec3Span x, std::span<const double> 
 }  // namespace
 
 FarField far_field(const tree::Octree& t, ConstVec3Span x, std::span<const double> mass,
-                   double theta, int order, std::uint32_t leaf_size,
-                   std::span<const std::uint8_t> active) {
+                   const Opening& opening, std::span<const std::uint8_t> active) {
+  const int order = opening.order;
   if (order < min_order || order > max_order)
     throw std::invalid_argument("fmm: expansion order " + std::to_string(order) +
                                 " outside [1, 6]");
@@ -376,9 +412,11 @@ FarField far_field(const tree::Octree& t, ConstVec3Span x, std::span<const doubl
   if (n == 0 || nodes.empty()) return out;
   double t0 = now();
   Cells c;
-  assign_roles(t, leaf_size, c);
+  assign_roles(t, opening.leaf_size, c);
   centres(t, x, mass, c);
-  walk(nodes, c, theta);
+  if (opening.accuracy > 0 && !opening.previous_acc.x.empty())
+    smallest_acceleration(t, opening.previous_acc, c);
+  walk(nodes, c, opening);
   for (const auto& part : c.m2l) out.cell_interactions += part.size();
   // Leaf pairs as lists per leaf cell.
   out.near.cells = c.leaves;

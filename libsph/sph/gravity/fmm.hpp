@@ -42,12 +42,27 @@ struct FarField {
   double seconds_walk = 0, seconds_expansions = 0;
 };
 
-/// The far field of every particle marked in `active` (empty: all) with expansion order
-/// `order` in [min_order, max_order]. The fmm's leaf cells are the tree's nodes of at most
-/// `leaf_size` particles (or its leaves). The tree must be built over `position` with the
-/// particles' reach as its radius (factor 1), as gravity.cpp builds it.
+/// How cells are paired. Geometric: (b_A + b_B) < theta |z_A - z_B|. With `accuracy` > 0 and
+/// the previous step's accelerations, also the adaptive criterion of SWIFT (Dehnen 2014,
+/// Comput. Astrophys. Cosmol. 1, 1, sec. 3.2, as SWIFT's gravity_M2L_accept has it): the
+/// estimated force error of the order-p interaction,
+///   E_AB = 8 max(b_A, b_B)/(b_A + b_B) G M_B (b_A + b_B)^p / r^(p+2),
+/// at most `accuracy` times the smallest previous |a| in A, and the same seen from B (the walk
+/// is mutual). E_AB is SWIFT's estimate with each multipole power P_n at its bound M b^n.
+struct Opening {
+  double theta = 0.5;
+  int order = 4;
+  std::uint32_t leaf_size = 64;
+  double accuracy = 0;  ///< 0: geometric only
+  double G = 1;
+  ConstVec3Span previous_acc;  ///< empty: geometric only
+};
+
+/// The far field of every particle marked in `active` (empty: all) with the opening and order
+/// of `opening` (order in [min_order, max_order]). The fmm's leaf cells are the tree's nodes of
+/// at most `leaf_size` particles (or its leaves). The tree must be built over `position` with
+/// the particles' reach as its radius (factor 1), as gravity.cpp builds it.
 FarField far_field(const tree::Octree& tree, ConstVec3Span position, std::span<const double> mass,
-                   double theta, int order, std::uint32_t leaf_size,
-                   std::span<const std::uint8_t> active);
+                   const Opening& opening, std::span<const std::uint8_t> active);
 
 }  // namespace sph::gravity::fmm

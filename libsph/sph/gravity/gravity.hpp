@@ -87,6 +87,9 @@ struct GravityConfig {
   /// Geometric opening angle. 0.5 gives an RMS relative acceleration error below 1e-3 on a
   /// uniform sphere, a Plummer sphere and two separated bodies (tests/validation/gravity.cpp).
   double theta = 0.5;
+  /// The fmm's adaptive criterion (sph/gravity/fmm.hpp): the target relative acceleration
+  /// error of a cell-cell interaction, from the previous accelerations; 0 = geometric only.
+  double accuracy = 0.0;
   /// Expansion order of the fmm mode (multipoles and local expansions; 1 to 6).
   int order = 4;
   /// The fmm's leaf cells: tree nodes of at most this many particles (summed pair by pair

@@ -205,8 +205,8 @@ void StepRecipe::sort_and_build_tree(Particles& p, bool keep_previous_accelerati
     prev_y_.assign(a.y.begin(), a.y.end());
     prev_z_.assign(a.z.begin(), a.z.end());
   }
-  const bool tree_gravity =
-      self_gravity_ && self_gravity_->solver().mode == gravity::GravityMode::tree;
+  const bool tree_gravity =  // the tree and the fmm walk the step's tree
+      self_gravity_ && self_gravity_->solver().mode != gravity::GravityMode::direct;
   if (!scene_.hydro && !tree_gravity) return;
   {
     auto t = timer.time(Phase::sort);

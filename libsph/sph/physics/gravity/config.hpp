@@ -34,6 +34,7 @@ void declare_keys(Keys& k, GravityConfig& c) {
            });
   k.positive("opening_angle", c.solver.theta);
   k.number("relative_criterion", c.solver.relative_alpha);
+  k.number("accuracy", c.solver.accuracy);
   k.integer("expansion_order", c.solver.order, 1, 6, "1 to 6 (the fmm's expansion order)");
   k.integer("leaf_cell_size", c.solver.fmm_leaf_size, 1, 1 << 20,
             "1 to 1048576 (particles in the fmm's leaf cells)");

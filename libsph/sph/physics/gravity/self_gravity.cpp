@@ -57,7 +57,7 @@ gravity::GravityResult SelfGravity::apply(Particles& p, ConstVec3Span previous_a
   const gravity::GravityResult result = gravity::compute_gravity(
       cp.vec(Field::position), cp.real(Field::mass), h, solver_, Vec3Span{ax_, ay_, az_},
       p.real(Field::potential), previous_acc, grad_h,
-      solver_.mode == gravity::GravityMode::tree ? tree : nullptr, active);
+      solver_.mode != gravity::GravityMode::direct ? tree : nullptr, active);
   auto a = p.vec(Field::acceleration);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {

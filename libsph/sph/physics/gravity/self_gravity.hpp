@@ -35,7 +35,9 @@ class SelfGravity {
   /// A checkpoint's value, so that a resumed run takes the same first step.
   void restore_time_step(double dt) { time_step_ = dt; }
   const gravity::GravityConfig& solver() const { return solver_; }
-  bool relative_criterion() const { return solver_.relative_alpha > 0; }
+  /// Whether the solver's opening uses the previous accelerations (the tree's relative
+  /// criterion or the fmm's accuracy criterion).
+  bool relative_criterion() const { return solver_.relative_alpha > 0 || solver_.accuracy > 0; }
 
  private:
   gravity::GravityConfig solver_;
