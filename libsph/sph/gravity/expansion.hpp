@@ -22,6 +22,7 @@
 // The index tables are built at compile time and every operation is unrolled over them (fold
 // expressions), so that each term is a fused multiply-add on fixed slots: a table-driven loop
 // with gathers was 5-10x slower.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -188,12 +189,21 @@ inline constexpr auto gradient_table = gradient_terms<P>();
 template <int P>
 inline constexpr Recurrence<P> recurrence{};
 
+template <std::size_t Offset, class F, std::size_t... E>
+inline void unrolled_part(F& f, std::index_sequence<E...>) {
+  (f(std::integral_constant<std::size_t, Offset + E>{}), ...);
+}
+
+// f(0), ..., f(Count - 1) with constant arguments, in order. In folds of at most 128 terms:
+// clang caps a fold expression's nesting at 256.
 template <std::size_t Count, class F>
 inline void unrolled(F&& f) {
-  [&]<std::size_t... E>(std::index_sequence<E...>) {
-    (f(std::integral_constant<std::size_t, E>{}), ...);
+  constexpr std::size_t chunk = 128;
+  [&]<std::size_t... C>(std::index_sequence<C...>) {
+    (unrolled_part<C * chunk>(f, std::make_index_sequence<std::min(chunk, Count - C * chunk)>{}),
+     ...);
   }
-  (std::make_index_sequence<Count>{});
+  (std::make_index_sequence<(Count + chunk - 1) / chunk>{});
 }
 
 }  // namespace detail
