@@ -57,18 +57,21 @@ TEST(StepRecipeTree, GravityOnTheSharedTreeIsBitForBit) {
   const auto x = std::as_const(p).vec(Field::position);
   const auto m = std::as_const(p).real(Field::mass);
   const auto h = std::as_const(p).real(Field::smoothing_length);
-  gravity::GravityConfig cfg;
-  const std::size_t n = p.size();
-  std::vector<double> ax(n), ay(n), az(n), phi(n), bx(n), by(n), bz(n), psi(n);
-  gravity::compute_gravity(x, m, h, cfg, Vec3Span{ax, ay, az}, phi);
-  tree::Octree shared;
-  shared.build(x, morton_keys(x, bounding_box(x)), h, 5.0, cfg.leaf_size);  // other radii
-  gravity::compute_gravity(x, m, h, cfg, Vec3Span{bx, by, bz}, psi, {}, {}, &shared);
-  for (std::size_t i = 0; i < n; ++i) {
-    ASSERT_EQ(ax[i], bx[i]) << i;
-    ASSERT_EQ(ay[i], by[i]) << i;
-    ASSERT_EQ(az[i], bz[i]) << i;
-    ASSERT_EQ(phi[i], psi[i]) << i;
+  for (const auto mode : {gravity::GravityMode::tree, gravity::GravityMode::fmm}) {
+    gravity::GravityConfig cfg;
+    cfg.mode = mode;
+    const std::size_t n = p.size();
+    std::vector<double> ax(n), ay(n), az(n), phi(n), bx(n), by(n), bz(n), psi(n);
+    gravity::compute_gravity(x, m, h, cfg, Vec3Span{ax, ay, az}, phi);
+    tree::Octree shared;
+    shared.build(x, morton_keys(x, bounding_box(x)), h, 5.0, cfg.leaf_size);  // other radii
+    gravity::compute_gravity(x, m, h, cfg, Vec3Span{bx, by, bz}, psi, {}, {}, &shared);
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(ax[i], bx[i]) << gravity::describe(cfg) << ", particle " << i;
+      ASSERT_EQ(ay[i], by[i]) << i;
+      ASSERT_EQ(az[i], bz[i]) << i;
+      ASSERT_EQ(phi[i], psi[i]) << i;
+    }
   }
 }
 
@@ -86,6 +89,42 @@ write_potential = true
 [materials.0]
 gamma = 1.6666666666666667
 )";
+
+// The closing summary's memory figures (PRODUCT.md, "What every run tells the user"): the
+// particle fields' bytes at least those of the fields a snapshot carries (8 bytes per
+// component; the run keeps a few more, e.g. rates, at most as many again), the step's tree,
+// keys and groups at least the 8-byte Morton key per particle, and a peak resident size that
+// holds them.
+TEST(StepRecipeRun, SummaryReportsMemory) {
+  test::TempDir dir;
+  scene::Scene sc = scene::parse_scene(kEvrardScene, "evrard.toml", dir.path().string());
+  sc.run.output_dir = dir.file("out");
+  icgen::EvrardSpec spec;
+  spec.n_side = 10;
+  integrator::RunOptions options;
+  options.progress = false;
+  options.write_files = false;
+  io::Snapshot last;
+  options.on_output = [&](const io::Snapshot& s) { last = s; };
+  const integrator::RunSummary s = integrator::run_scene(sc, icgen::make_evrard(spec), options);
+  const std::size_t n = last.particles.size();
+  ASSERT_EQ(s.particles, n);
+  double written = 0;
+  for (Field f : last.particles.fields())
+    written += info(f).kind == FieldKind::integer ? 8.0 : 8.0 * component_count(info(f).kind);
+  std::printf(
+      "memory: fields %.0f B/particle (snapshot's %.0f), structures %.0f B/particle, "
+      "peak resident %.1f MB\n",
+      s.field_bytes_per_particle, written, s.structure_bytes / static_cast<double>(n),
+      s.peak_resident_bytes / 1e6);
+  EXPECT_GE(s.field_bytes_per_particle, written);
+  EXPECT_LE(s.field_bytes_per_particle, 2 * written);
+  EXPECT_GE(s.structure_bytes, 8.0 * static_cast<double>(n));
+  EXPECT_GE(s.peak_resident_bytes,
+            (s.field_bytes_per_particle + s.structure_bytes / static_cast<double>(n)) *
+                static_cast<double>(n));
+  EXPECT_EQ(s.pool_bytes, 0.0);
+}
 
 // A run in memory hands over exactly the snapshots a run with files writes, and writes none.
 TEST(StepRecipeRun, InMemoryEqualsFiles) {

@@ -1,5 +1,7 @@
 #include "sph/integrator/run_report.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cstdio>
 
@@ -15,6 +17,12 @@ std::string fmt(const char* f, double x) {
 }
 
 }  // namespace
+
+double peak_resident_bytes() {
+  rusage u{};
+  if (getrusage(RUSAGE_SELF, &u) != 0) return 0.0;
+  return 1024.0 * static_cast<double>(u.ru_maxrss);  // Linux: kilobytes
+}
 
 void print_progress(const std::string& program, double time, double t_start, double t_end,
                     double wall, long steps_this_run, long step, double updates) {
@@ -46,6 +54,16 @@ void print_run_summary(const std::string& program, const RunSummary& s, const Ph
                  "there the force is not the exact gradient of the density, and energy is not "
                  "conserved exactly\n",
                  program.c_str(), s.omega_floored, s.interface_floored);
+  if (s.particles > 0) {
+    const double n = static_cast<double>(s.particles);
+    std::fprintf(
+        stderr,
+        "%s: memory: particle fields %.0f B/particle%s, step's tree and structures "
+        "%.0f B/particle, peak resident %.1f MB (%.0f B/particle)\n",
+        program.c_str(), s.field_bytes_per_particle,
+        s.pool_bytes > 0 ? (" + pools " + fmt("%.1f", s.pool_bytes / 1e6) + " MB").c_str() : "",
+        s.structure_bytes / n, s.peak_resident_bytes / 1e6, s.peak_resident_bytes / n);
+  }
   std::string phases;
   double total = 0;
   for (double x : timer.total()) total += x;

@@ -50,6 +50,9 @@ struct GravityTotals {
 void print_progress(const std::string& program, double time, double t_start, double t_end,
                     double wall, long steps_this_run, long step, double updates);
 
+/// The process's peak resident set size in bytes (getrusage; 0 where unavailable).
+double peak_resident_bytes();
+
 /// The closing summary on standard error.
 void print_run_summary(const std::string& program, const RunSummary& s, const PhaseTimer& timer,
                        const GravityTotals* gravity);

@@ -202,6 +202,11 @@ class Simulation {
     s.steps_limited_by = steps_limited_by_;
     s.particle_updates = updates;
     s.particle_updates_global = updates_global_;
+    s.particles = p_.size();
+    s.field_bytes_per_particle = static_cast<double>(p_.bytes_per_particle());
+    s.pool_bytes = static_cast<double>(p_.pool_bytes());
+    s.structure_bytes = static_cast<double>(recipe_.structure_bytes());
+    s.peak_resident_bytes = peak_resident_bytes();
     if (binned()) {
       const auto h = bins_.histogram(p_);
       s.particles_per_bin.assign(h.begin(), h.end());

@@ -64,6 +64,13 @@ struct RunSummary {
   std::vector<double> bin_seconds;
   double particle_updates = 0;
   double particle_updates_global = 0;
+  /// Memory: the particle fields per particle, the pools (flaws) in all, the step's tree and
+  /// other structures kept between steps, and the process's peak resident size (getrusage).
+  std::size_t particles = 0;
+  double field_bytes_per_particle = 0;
+  double pool_bytes = 0;
+  double structure_bytes = 0;
+  double peak_resident_bytes = 0;
 };
 
 /// Run `scene` from `initial` (already read; validated). Writes snapshots, diagnostics.tsv

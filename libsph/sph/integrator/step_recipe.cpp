@@ -258,6 +258,13 @@ void StepRecipe::gravity(Particles& p, bool relative) {
   ++gravity_totals_.calls;
 }
 
+std::size_t StepRecipe::structure_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return tree_.bytes() + search_.bytes() + bytes(keys_) + bytes(prev_x_) + bytes(prev_y_) +
+         bytes(prev_z_) + bytes(active_) + bytes(stress_dt_) + bytes(damage_dt_) +
+         bytes(step_length_);
+}
+
 bool StepRecipe::continuity() const {
   return scene_.hydro && scene_.hydro->density_estimate == physics::DensityEstimate::continuity;
 }

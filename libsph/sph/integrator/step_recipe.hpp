@@ -90,6 +90,9 @@ class StepRecipe {
   const std::vector<Field>& dropped_fields() const { return dropped_; }
   /// Gravity's own split of its time and its interactions, over the run.
   const GravityTotals& gravity_totals() const { return gravity_totals_; }
+  /// Bytes of what the recipe keeps between steps besides the particle fields: the step's
+  /// tree, keys and neighbour groups, the previous accelerations, masks and criteria.
+  std::size_t structure_bytes() const;
   /// The density stage's safeguards over the run, in particle-steps: Omega replaced by 1
   /// (standard and interface estimates) and the interface estimate's 1 - F floored.
   struct DensityFloors {

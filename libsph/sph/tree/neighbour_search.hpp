@@ -79,6 +79,10 @@ class NeighbourSearch {
   std::uint32_t leaf_size() const { return leaf_size_; }
   const Boundary& boundary() const { return boundary_; }
   double support(std::size_t i) const { return factor_ * h_[i]; }
+  /// Bytes the search holds: its groups and its own tree (a shared tree is its owner's).
+  std::size_t bytes() const {
+    return groups_.capacity() * sizeof(Node) + (shared_ ? 0 : own_tree_.bytes());
+  }
 
  private:
   void check_periodic() const;

@@ -66,6 +66,10 @@ class Octree {
   /// Whether the Morton keys were sorted at the last build (diagnostic).
   bool was_sorted() const { return sorted_; }
   std::uint32_t leaf_size() const { return leaf_size_; }
+  /// Bytes the tree holds (its nodes and leaf list, as allocated).
+  std::size_t bytes() const {
+    return nodes_.capacity() * sizeof(Node) + leaves_.capacity() * sizeof(std::uint32_t);
+  }
 
  private:
   void fit_leaves(ConstVec3Span position, std::span<const double> radius, double factor,
