@@ -4,6 +4,7 @@
 // shear c_S = sqrt(G/rho0) = 2.900 km/s. Amplitudes are kept small (stress ~1e-3 of the yield
 // strength), so the response is linear elastic and the analytic speeds hold.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "sph/core/error.hpp"
 #include "sph/icgen/lattice.hpp"
 #include "sph/icgen/test_problems_analysis.hpp"
 #include "sph/integrator/simulation.hpp"
@@ -426,6 +428,38 @@ YieldRun plastic_shear_wave(const std::string& scaling) {
   };
   r.energy = sph::integrator::run_scene(sc, w.ic, opt).energy_drift;
   return r;
+}
+
+// A checkpoint of a run with time bins and [strength] that lacks a particle's step-begin
+// stress or density (older versions did not write them) cannot continue exactly: the resume
+// is refused naming the file and the dataset, instead of starting those particles from zeros.
+TEST(StrengthElastic, ResumeWithTimeBinsRefusesACheckpointWithoutStepBeginCopies) {
+  for (const char* dataset : {"StepBeginDeviatoricStresses", "StepBeginDensities"}) {
+    sph::test::TempDir dir;
+    sph::scene::Scene part = solid_scene(dir, "parts", true);
+    part.run.checkpoint_every = 1e-9;
+    part.run.max_steps = 4;
+    sph::integrator::RunOptions opt;
+    opt.progress = false;
+    sph::integrator::run_scene(part, two_balls(), opt);
+    const std::string checkpoint = part.run.output_dir + "/checkpoint.h5";
+    const hid_t file = H5Fopen(checkpoint.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    ASSERT_GE(H5Ldelete(file, (std::string("/PartType0/") + dataset).c_str(), H5P_DEFAULT), 0)
+        << dataset << " is not in the checkpoint";
+    H5Fclose(file);
+    part.run.max_steps = 0;
+    sph::integrator::RunOptions ropt = opt;
+    ropt.resume_dir = part.run.output_dir;
+    try {
+      sph::integrator::resume_scene(part, ropt);
+      ADD_FAILURE() << "resumed without " << dataset;
+    } catch (const sph::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("checkpoint.h5"), std::string::npos) << what;
+      EXPECT_NE(what.find(dataset), std::string::npos) << what;
+    }
+  }
 }
 
 TEST(StrengthElastic, AStrongShearWaveIsCutBackOntoTheYieldSurface) {

@@ -688,6 +688,22 @@ RunSummary resume_scene(const scene::Scene& scene, const RunOptions& options) {
                      "the run has reached its t_end = " + format_number(s.run.t_end, 9) +
                          " s: nothing to resume (extend it with --set "
                          "run.t_end=LATER)");
+  // With time bins, a particle mid-step continues from its state at the step's beginning;
+  // checkpoints written before those copies were kept (2026-12-16) lack them, and the set-up
+  // below would allocate them as zeros: refuse instead of continuing wrongly.
+  if (s.run.time_bins && state.particles.has(Field::step_begin)) {
+    auto missing = [&](bool needed, Field f) {
+      if (needed && !state.particles.has(f))
+        throw InputError(path, "[run] time_bins: the checkpoint has no " +
+                                   std::string(info(f).swift_name) + " (" +
+                                   std::string(info(f).description) +
+                                   "), which the run needs to continue exactly; it was written "
+                                   "by an older version: rerun from the initial conditions");
+    };
+    missing(s.strength.has_value(), Field::deviatoric_stress_half);
+    missing(s.hydro && s.hydro->density_estimate == physics::DensityEstimate::continuity,
+            Field::density_half);
+  }
   auto params = state.parameters;
   Simulation sim(s, std::move(state), options);
   sim.restore_run_state(params);
