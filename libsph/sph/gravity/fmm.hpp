@@ -11,10 +11,12 @@
 //                                     a sphere holding the cell's particles)
 // and their boxes are farther apart than the largest support among both (the Newtonian
 // expansion is then exact in the softening and no grad-h pair term is missed). Otherwise the
-// cell with the larger b is split (ties: the lower node index), until two leaves remain.
+// cell with the larger b is split (ties: the lower node index), until two leaf cells remain
+// (nodes of at most `leaf_size` particles; Opening below adds the accuracy criterion).
 //
-// Determinism: the walk is serial and its pair lists are in walk order; each cell then sums
-// its own list in that order, so the result does not depend on the thread count.
+// Determinism: the walk's first levels are unrolled into a fixed number of independent calls
+// (not one set by the thread count), walked in parallel and joined in their order; each cell
+// then sums its own list in that order, so the result does not depend on the thread count.
 #include <cstdint>
 #include <span>
 #include <vector>
