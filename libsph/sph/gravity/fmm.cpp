@@ -310,7 +310,7 @@ void expansions(const tree::Octree& t, ConstVec3Span x, std::span<const double> 
   constexpr int N = expansion::size_of(P);
   const auto& nodes = t.nodes();
   const std::size_t nn = nodes.size();
-  std::vector<Coeffs> M(nn), L(nn);
+  std::vector<Coeffs> M(nn + 1), L(nn);  // M[nn]: zero moments for a batch's unused lanes
 
   // Multipoles: leaf cells from their particles (P2M), parents from their children (M2M).
   const auto nl = static_cast<std::int64_t>(c.leaves.size());
@@ -350,15 +350,20 @@ void expansions(const tree::Octree& t, ConstVec3Span x, std::span<const double> 
     alignas(64) double rx[lanes], ry[lanes], rz[lanes], Mb[N][lanes];
     for (std::uint32_t e0 = offset[k]; e0 < offset[k + 1]; e0 += lanes) {
       const std::uint32_t count = std::min<std::uint32_t>(lanes, offset[k + 1] - e0);
+      // Unused lanes take the zero moments of the extra entry M[nn] and r = (1, 0, 0).
+      std::uint32_t src[lanes];
       for (std::uint32_t w = 0; w < lanes; ++w) {
-        if (w < count) {
-          const std::uint32_t s = entry[e0 + w];
-          rx[w] = c.cx[k] - c.cx[s], ry[w] = c.cy[k] - c.cy[s], rz[w] = c.cz[k] - c.cz[s];
-          for (int n = 0; n < N; ++n) Mb[n][w] = M[s][n];
-        } else {
-          rx[w] = 1.0, ry[w] = 0.0, rz[w] = 0.0;
-          for (int n = 0; n < N; ++n) Mb[n][w] = 0.0;
-        }
+        src[w] = w < count ? entry[e0 + w] : static_cast<std::uint32_t>(nn);
+        const bool used = w < count;
+        rx[w] = used ? c.cx[k] - c.cx[src[w]] : 1.0;
+        ry[w] = used ? c.cy[k] - c.cy[src[w]] : 0.0;
+        rz[w] = used ? c.cz[k] - c.cz[src[w]] : 0.0;
+      }
+      const double* moments = M.data()->data();
+      for (int n = 0; n < N; ++n) {
+#pragma omp simd
+        for (std::uint32_t w = 0; w < lanes; ++w)
+          Mb[n][w] = moments[static_cast<std::size_t>(src[w]) * N + static_cast<std::size_t>(n)];
       }
       expansion::multipole_to_local_batch<P, lanes>(rx, ry, rz, Mb, acc);
     }
