@@ -139,12 +139,22 @@ def plot(out, case, measure, rs, front):
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     series = OrderedDict()
     for i, r in enumerate(rs):
-        series.setdefault(setting(r) if not case.startswith("gravity") else "tree", []).append(i)
+        # gravity: one series per solver and N ("wendland_c2 softening, fmm4/64" -> "fmm4/64").
+        label = (setting(r) if not case.startswith("gravity") else
+                 f"{r['kernel'].split(', ')[-1].split('/a')[0]} N={r['particles']}")
+        series.setdefault(label, []).append(i)
+    # Gravity: a colour per solver, a marker per N; otherwise a colour per series.
+    solvers = list(OrderedDict.fromkeys(l.split(" N=")[0] for l in series))
+    sizes = list(OrderedDict.fromkeys(l.split(" N=")[-1] for l in series))
     for k, (label, idx) in enumerate(series.items()):
-        ax.plot([rs[i]["wall"] for i in idx], [rs[i]["err"] for i in idx], "o",
-                color=f"C{k % 10}", ms=6, label=label)
+        gravity = case.startswith("gravity")
+        colour = f"C{solvers.index(label.split(' N=')[0]) % 10}" if gravity else f"C{k % 10}"
+        marker = "osD^v"[sizes.index(label.split(" N=")[-1]) % 5] if gravity else "o"
+        ax.plot([rs[i]["wall"] for i in idx], [rs[i]["err"] for i in idx], marker,
+                color=colour, ms=6, label=label)
     for r in rs:
-        tag = f"theta {r['opening_angle']}" if case.startswith("gravity") else f"{r['particles']}"
+        tag = (f"theta {r['opening_angle']}" + (f" a{r['kernel'].split('/a')[1]}" if "/a" in r["kernel"] else "")
+               if case.startswith("gravity") else f"{r['particles']}")
         ax.annotate(tag, (r["wall"], r["err"]), textcoords="offset points", xytext=(4, 3), fontsize=7)
     f = sorted(front, key=lambda i: rs[i]["wall"])
     ax.step([rs[i]["wall"] for i in f], [rs[i]["err"] for i in f], "k--", where="post", lw=1,
