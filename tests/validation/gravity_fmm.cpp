@@ -10,14 +10,16 @@
 //  - the potential energy within 1e-4 relative of direct summation (the tree's bound);
 //  - with the grad-h softening terms, the same error bound against direct summation with them;
 //  - the adaptive criterion: the RMS error below the accuracy asked for (1e-3, 1e-4);
-//  - results independent of the thread count, bit for bit (the walk is serial, each cell sums
-//    its list in walk order).
+//  - results independent of the thread count, bit for bit (the walk's calls are fixed, each cell
+//    sums its list in walk order), and so the tree's and direct summation's, potential energy
+//    included.
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "sph/core/error.hpp"
@@ -141,22 +143,27 @@ TEST(Fmm, GradHTermsAgainstDirect) {
   EXPECT_LE(momentum_ratio(p, f), 1e-12);
 }
 
+// Every solver's accelerations, potentials and potential energy, bit for bit on 1 and 2+
+// threads (the energy is summed in particle order, not by an OpenMP reduction).
 TEST(Fmm, IndependentOfTheThreadCount) {
   const Particles p = make(Body::two_bodies, 8000, 23);
-  GravityConfig cfg = unit_config();
-  cfg.mode = GravityMode::fmm;
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  const Solution one = solve(p, cfg);
-  omp_set_num_threads(std::max(2, threads));
-  const Solution many = solve(p, cfg);
-  omp_set_num_threads(threads);
-  const std::size_t bytes = one.ax.size() * sizeof(double);
-  EXPECT_EQ(std::memcmp(one.ax.data(), many.ax.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(one.ay.data(), many.ay.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(one.az.data(), many.az.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(one.pot.data(), many.pot.data(), bytes), 0);
-  EXPECT_EQ(one.res.potential_energy, many.res.potential_energy);
+  for (const GravityMode mode : {GravityMode::fmm, GravityMode::tree, GravityMode::direct}) {
+    GravityConfig cfg = unit_config();
+    cfg.mode = mode;
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const Solution one = solve(p, cfg);
+    omp_set_num_threads(std::max(2, threads));
+    const Solution many = solve(p, cfg);
+    omp_set_num_threads(threads);
+    const std::size_t bytes = one.ax.size() * sizeof(double);
+    const std::string what = describe(cfg);
+    EXPECT_EQ(std::memcmp(one.ax.data(), many.ax.data(), bytes), 0) << what;
+    EXPECT_EQ(std::memcmp(one.ay.data(), many.ay.data(), bytes), 0) << what;
+    EXPECT_EQ(std::memcmp(one.az.data(), many.az.data(), bytes), 0) << what;
+    EXPECT_EQ(std::memcmp(one.pot.data(), many.pot.data(), bytes), 0) << what;
+    EXPECT_EQ(one.res.potential_energy, many.res.potential_energy) << what;
+  }
 }
 
 TEST(Fmm, RejectsWhatItCannotDo) {

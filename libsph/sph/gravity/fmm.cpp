@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -12,10 +11,6 @@
 
 namespace sph::gravity::fmm {
 namespace {
-
-double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 struct CellPair {
   std::uint32_t a, b;
@@ -207,13 +202,7 @@ class Walk {
       if (!(q * c_.m[b] <= limit_ * c_.a_min[a] && q * c_.m[a] <= limit_ * c_.a_min[b]))
         return false;
     }
-    double gap2 = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double gap = std::max({0.0, na.lo[k] - nb.hi[k], nb.lo[k] - na.hi[k]});
-      gap2 += gap * gap;
-    }
-    const double hs = std::max(na.h_max, nb.h_max);
-    return gap2 > 0 && gap2 >= hs * hs;
+    return tree::beyond_supports(na, nb);
   }
 
   // Split a (not b) when a is not a leaf and is the larger (ties: the lower index).
@@ -305,7 +294,7 @@ void both_sides(const std::vector<std::vector<CellPair>>& pairs, std::size_t cel
 template <int P>
 void expansions(const tree::Octree& t, ConstVec3Span x, std::span<const double> mass,
                 const Cells& c, const std::vector<std::uint8_t>& needed,
-                std::span<const std::uint8_t> active, FarField& out) {
+                std::span<const std::uint8_t> active, Vec3Span acc_out, std::span<double> phi_out) {
   using Coeffs = expansion::Coefficients<P>;
   constexpr int N = expansion::size_of(P);
   const auto& nodes = t.nodes();
@@ -393,10 +382,10 @@ void expansions(const tree::Octree& t, ConstVec3Span x, std::span<const double> 
       expansion::powers<P>(x.x[i] - c.cx[k], x.y[i] - c.cy[k], x.z[i] - c.cz[k], sp);
       double phi, g[3];
       expansion::evaluate_local<P>(L[k], sp, phi, g);
-      out.phi[i] = -phi;
-      out.ax[i] = g[0];
-      out.ay[i] = g[1];
-      out.az[i] = g[2];
+      phi_out[i] = -phi;
+      acc_out.x[i] = g[0];
+      acc_out.y[i] = g[1];
+      acc_out.z[i] = g[2];
     }
   }
 }
@@ -404,18 +393,17 @@ void expansions(const tree::Octree& t, ConstVec3Span x, std::span<const double> 
 }  // namespace
 
 FarField far_field(const tree::Octree& t, ConstVec3Span x, std::span<const double> mass,
-                   const Opening& opening, std::span<const std::uint8_t> active) {
+                   const Opening& opening, std::span<const std::uint8_t> active, Vec3Span acc,
+                   std::span<double> phi) {
   const int order = opening.order;
   if (order < min_order || order > max_order)
     throw std::invalid_argument("fmm: expansion order " + std::to_string(order) +
                                 " outside [1, 6]");
   FarField out;
   const std::size_t n = x.x.size();
-  for (auto* v : {&out.ax, &out.ay, &out.az, &out.phi}) v->assign(n, 0.0);
   const auto& nodes = t.nodes();
   out.near.near_offset.assign(1, 0);
   if (n == 0 || nodes.empty()) return out;
-  double t0 = now();
   Cells c;
   assign_roles(t, opening.leaf_size, c);
   centres(t, x, mass, c);
@@ -437,15 +425,12 @@ FarField far_field(const tree::Octree& t, ConstVec3Span x, std::span<const doubl
     else if (c.role[k] == Cells::internal)
       for (std::uint32_t ch = nd.child; ch < nd.child + nd.nchild; ++ch) needed[k] |= needed[ch];
   }
-  out.seconds_walk = now() - t0;
-  t0 = now();
-  using Expansions =
-      void (*)(const tree::Octree&, ConstVec3Span, std::span<const double>, const Cells&,
-               const std::vector<std::uint8_t>&, std::span<const std::uint8_t>, FarField&);
+  using Expansions = void (*)(const tree::Octree&, ConstVec3Span, std::span<const double>,
+                              const Cells&, const std::vector<std::uint8_t>&,
+                              std::span<const std::uint8_t>, Vec3Span, std::span<double>);
   constexpr Expansions by_order[] = {expansions<1>, expansions<2>, expansions<3>,
                                      expansions<4>, expansions<5>, expansions<6>};
-  by_order[order - 1](t, x, mass, c, needed, active, out);
-  out.seconds_expansions = now() - t0;
+  by_order[order - 1](t, x, mass, c, needed, active, acc, phi);
   return out;
 }
 

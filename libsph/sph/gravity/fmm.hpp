@@ -39,9 +39,7 @@ struct NearLists {
 
 struct FarField {
   NearLists near;
-  std::vector<double> ax, ay, az, phi;  ///< per particle, without G (zero if inactive)
   std::uint64_t cell_interactions = 0;  ///< M2L pairs (each counted once, as mutual)
-  double seconds_walk = 0, seconds_expansions = 0;
 };
 
 /// How cells are paired. Geometric: (b_A + b_B) < theta |z_A - z_B|. With `accuracy` > 0 and
@@ -61,10 +59,13 @@ struct Opening {
 };
 
 /// The far field of every particle marked in `active` (empty: all) with the opening and order
-/// of `opening` (order in [min_order, max_order]). The fmm's leaf cells are the tree's nodes of
-/// at most `leaf_size` particles (or its leaves). The tree must be built over `position` with
-/// the particles' reach as its radius (factor 1), as gravity.cpp builds it.
+/// of `opening` (order in [min_order, max_order]), written without G into `acc` and `phi` for
+/// the active particles (the others' entries are left alone), and the leaf-cell pairs left to
+/// the particle sums. The fmm's leaf cells are the tree's nodes of at most `leaf_size`
+/// particles (or its leaves). The tree must be built over `position` with the particles' reach
+/// as its radius (factor 1), as gravity.cpp builds it.
 FarField far_field(const tree::Octree& tree, ConstVec3Span position, std::span<const double> mass,
-                   const Opening& opening, std::span<const std::uint8_t> active);
+                   const Opening& opening, std::span<const std::uint8_t> active, Vec3Span acc,
+                   std::span<double> phi);
 
 }  // namespace sph::gravity::fmm

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sph/core/error.hpp"
+#include "sph/core/format.hpp"
 #include "sph/gravity/fmm.hpp"
 #include "sph/gravity/pair_sums.hpp"
 #include "sph/gravity/softening.hpp"
@@ -155,26 +156,11 @@ void check_sizes(std::size_t n, std::span<const double> mass, std::span<const do
   if (cfg.mode != GravityMode::direct && !(cfg.theta > 0))
     throw InputError("gravity",
                      "opening angle theta = " + std::to_string(cfg.theta) + " must be positive");
-  if (cfg.mode == GravityMode::fmm && !(cfg.theta < 1))
-    throw InputError("gravity", "the fmm's opening angle theta = " + std::to_string(cfg.theta) +
-                                    " must be below 1 (cells would overlap their expansions)");
-  if (cfg.mode == GravityMode::fmm && cfg.relative_alpha > 0)
-    throw InputError("gravity",
-                     "the fmm takes no relative opening criterion (relative_criterion = " +
-                         std::to_string(cfg.relative_alpha) + "): use accuracy");
-  if (cfg.mode == GravityMode::fmm && (cfg.order < fmm::min_order || cfg.order > fmm::max_order))
-    throw InputError("gravity", "expansion order " + std::to_string(cfg.order) + " must be " +
-                                    std::to_string(fmm::min_order) + " to " +
-                                    std::to_string(fmm::max_order));
+  if (const std::string problem = solver_problem(cfg); !problem.empty())
+    throw InputError("gravity", problem);
   if (cfg.softening == SofteningKind::fixed && !(cfg.epsilon >= 0))
     throw InputError(
         "gravity", "softening epsilon = " + std::to_string(cfg.epsilon) + " must be non-negative");
-  if (cfg.mode != GravityMode::fmm && cfg.accuracy > 0)
-    throw InputError("gravity",
-                     "the accuracy criterion (accuracy = " + std::to_string(cfg.accuracy) +
-                         ") is the fmm's: the tree takes relative_criterion");
-  if (!(cfg.accuracy >= 0))
-    throw InputError("gravity", "accuracy = " + std::to_string(cfg.accuracy) + " must be >= 0");
   if (!(cfg.relative_alpha >= 0))
     throw InputError("gravity", "relative opening criterion alpha = " +
                                     std::to_string(cfg.relative_alpha) + " must be >= 0");
@@ -207,6 +193,32 @@ struct Inputs {
   }
 };
 
+// Where the specific potentials go: the caller's array, or the call's own when it wants none.
+// The potential energy is summed from them in particle order after the parallel loops, so that
+// it does not depend on the thread count (an OpenMP reduction's order does).
+class PotentialOut {
+ public:
+  PotentialOut(std::span<double> pot, std::size_t n) : phi(pot) {
+    if (phi.empty()) {
+      own_.resize(n);
+      phi = own_;
+    }
+  }
+  PotentialOut(const PotentialOut&) = delete;
+  PotentialOut& operator=(const PotentialOut&) = delete;
+  /// E = 1/2 sum m_i Phi_i over the active particles.
+  double energy(const Inputs& in) const {
+    double e = 0;
+    for (std::size_t i = 0; i < phi.size(); ++i)
+      e += 0.5 * in.mass[i] * (in.is_active(static_cast<std::uint32_t>(i)) ? phi[i] : 0.0);
+    return e;
+  }
+  std::span<double> phi;
+
+ private:
+  std::vector<double> own_;
+};
+
 template <SofteningKind S, PairSoftening P, class C>
 GravityResult direct(const Inputs& in, std::span<double> zo_out, double G, Vec3Span acc,
                      std::span<double> pot) {
@@ -229,8 +241,8 @@ GravityResult direct(const Inputs& in, std::span<double> zo_out, double G, Vec3S
     res.seconds_grad_h = now() - t0;
   }
   const double t0 = now();
-  double energy = 0;
-#pragma omp parallel for schedule(dynamic, 64) reduction(+ : energy)
+  const PotentialOut out(pot, n);
+#pragma omp parallel for schedule(dynamic, 64)
   for (std::int64_t ii = 0; ii < sn; ++ii) {
     const auto i = static_cast<std::uint32_t>(ii);
     if (!in.is_active(i)) continue;
@@ -240,25 +252,14 @@ GravityResult direct(const Inputs& in, std::span<double> zo_out, double G, Vec3S
     acc.x[i] = G * ax;
     acc.y[i] = G * ay;
     acc.z[i] = G * az;
-    if (!pot.empty()) pot[i] = G * phi;
-    energy += 0.5 * in.mass[i] * G * phi;
+    out.phi[i] = G * phi;
   }
+  res.potential_energy = out.energy(in);
   res.seconds_walk = now() - t0;
-  res.potential_energy = energy;
   res.particle_interactions = static_cast<std::uint64_t>(n) * (n > 0 ? n - 1 : 0);
   res.near_interactions = res.particle_interactions;
   res.softened_interactions = res.particle_interactions;
   return res;
-}
-
-// Squared gap between two boxes (0 if they overlap).
-inline double box_gap2(const tree::Node& a, const tree::Node& b) {
-  double gap2 = 0;
-  for (int c = 0; c < 3; ++c) {
-    const double gap = std::max({0.0, a.lo[c] - b.hi[c], b.lo[c] - a.hi[c]});
-    gap2 += gap * gap;
-  }
-  return gap2;
 }
 
 // The zeta pass of the grad-h terms: for every group, the leaves within its largest support,
@@ -284,7 +285,7 @@ void zeta_pass(const Inputs& in, const tree::Octree& t, const std::vector<tree::
       while (!stack.empty()) {
         const tree::Node& nd = nodes[stack.back()];
         stack.pop_back();
-        if (box_gap2(nd, grp) >= hs2) continue;
+        if (tree::box_gap2(nd, grp) >= hs2) continue;
         if (nd.leaf()) {
           sx.insert(sx.end(), x.x.data() + nd.first, x.x.data() + nd.last);
           sy.insert(sy.end(), x.y.data() + nd.first, x.y.data() + nd.last);
@@ -324,6 +325,23 @@ void zeta_pass(const Inputs& in, const tree::Octree& t, const std::vector<tree::
   }
 }
 
+// The tree the walk uses: the step's (its radii refreshed: the same topology and boxes a build
+// would give) or one built here; and its sink groups.
+tree::Octree& walk_tree(const Inputs& in, const GravityConfig& cfg, tree::Octree& own) {
+  if (!in.shared_tree) {
+    own.build(in.x, in.reach, 1.0, cfg.leaf_size);
+    return own;
+  }
+  in.shared_tree->update_radius(in.reach, 1.0);
+  return *in.shared_tree;
+}
+
+std::vector<tree::Node> sink_groups(const Inputs& in, const tree::Octree& t,
+                                    const GravityConfig& cfg) {
+  return tree::split_mixed_groups(tree::group_nodes(t, cfg.group_size), in.x, in.reach, 1.0,
+                                  cfg.group_split_ratio);
+}
+
 template <SofteningKind S, PairSoftening P, class C>
 GravityResult tree_gravity(const Inputs& in, std::span<double> zo_out, const GravityConfig& cfg,
                            Vec3Span acc, std::span<double> pot, ConstVec3Span prev) {
@@ -334,14 +352,9 @@ GravityResult tree_gravity(const Inputs& in, std::span<double> zo_out, const Gra
   if (n == 0) return res;
   double t0 = now();
   tree::Octree own;
-  tree::Octree& t = in.shared_tree ? *in.shared_tree : own;
-  if (in.shared_tree)  // the same topology and boxes a build would give: only H changes
-    t.update_radius(in.reach, 1.0);
-  else
-    t.build(x, in.reach, 1.0, cfg.leaf_size);
+  const tree::Octree& t = walk_tree(in, cfg, own);
   const Moments mo = node_moments(t, x, mass);
-  const std::vector<tree::Node> groups = tree::split_mixed_groups(
-      tree::group_nodes(t, cfg.group_size), x, in.reach, 1.0, cfg.group_split_ratio);
+  const std::vector<tree::Node> groups = sink_groups(in, t, cfg);
   res.seconds_tree = now() - t0;
 
   if constexpr (with_grad_h<C>) {
@@ -360,10 +373,10 @@ GravityResult tree_gravity(const Inputs& in, std::span<double> zo_out, const Gra
   for (std::size_t k = 0; k < nodes.size(); ++k)
     size[k] = std::max({nodes[k].hi[0] - nodes[k].lo[0], nodes[k].hi[1] - nodes[k].lo[1],
                         nodes[k].hi[2] - nodes[k].lo[2]});
-  double energy = 0;
+  const PotentialOut out(pot, n);
   std::uint64_t n_near = 0, n_far = 0, n_multi = 0, n_soft = 0;
   const auto ng = static_cast<std::int64_t>(groups.size());
-#pragma omp parallel reduction(+ : energy, n_near, n_far, n_multi, n_soft)
+#pragma omp parallel reduction(+ : n_near, n_far, n_multi, n_soft)
   {
     Sources src;
     NearScratch near;
@@ -394,9 +407,7 @@ GravityResult tree_gravity(const Inputs& in, std::span<double> zo_out, const Gra
           const double d = std::max({0.0, grp.lo[c] - com[c], com[c] - grp.hi[c]});
           r2 += d * d;
         }
-        const double gap2 = box_gap2(nd, grp);
-        const double hs = std::max(nd.h_max, grp.h_max);
-        const bool separated = gap2 > 0 && gap2 >= hs * hs;
+        const bool separated = tree::beyond_supports(nd, grp);
         const double l = size[k];
         bool accept = separated && l * l < theta * theta * r2;
         if (accept && relative)  // G M l^2 / r^4 <= alpha |a_old|  (Springel 2005, eq. 18)
@@ -431,8 +442,7 @@ GravityResult tree_gravity(const Inputs& in, std::span<double> zo_out, const Gra
         acc.x[i] = G * ax;
         acc.y[i] = G * ay;
         acc.z[i] = G * az;
-        if (!pot.empty()) pot[i] = G * phi;
-        energy += 0.5 * mass[i] * G * phi;
+        out.phi[i] = G * phi;
       }
       n_near += sinks * src.size();
       n_far += sinks * far.size();
@@ -440,7 +450,7 @@ GravityResult tree_gravity(const Inputs& in, std::span<double> zo_out, const Gra
     }
   }
   res.seconds_walk = now() - t0;
-  res.potential_energy = energy;
+  res.potential_energy = out.energy(in);
   res.particle_interactions = n_near + n_far;
   res.near_interactions = n_near;
   res.softened_interactions = n_soft;
@@ -460,17 +470,11 @@ GravityResult fmm_gravity(const Inputs& in, std::span<double> zo_out, const Grav
   if (n == 0) return res;
   double t0 = now();
   tree::Octree own;
-  tree::Octree& t = in.shared_tree ? *in.shared_tree : own;
-  if (in.shared_tree)
-    t.update_radius(in.reach, 1.0);
-  else
-    t.build(x, in.reach, 1.0, cfg.leaf_size);
+  const tree::Octree& t = walk_tree(in, cfg, own);
   res.seconds_tree = now() - t0;
   if constexpr (with_grad_h<C>) {
     t0 = now();
-    const std::vector<tree::Node> groups = tree::split_mixed_groups(
-        tree::group_nodes(t, cfg.group_size), x, in.reach, 1.0, cfg.group_split_ratio);
-    zeta_pass<S>(in, t, groups, zo_out);
+    zeta_pass<S>(in, t, sink_groups(in, t, cfg), zo_out);
     res.seconds_grad_h = now() - t0;
   }
   t0 = now();
@@ -481,14 +485,15 @@ GravityResult fmm_gravity(const Inputs& in, std::span<double> zo_out, const Grav
   opening.accuracy = cfg.accuracy;
   opening.G = cfg.G;
   opening.previous_acc = prev;
-  const fmm::FarField far_field = fmm::far_field(t, x, in.mass, opening, in.active);
+  // The far field goes straight into the outputs (without G), the near field is added below.
+  const PotentialOut out(pot, n);
+  const fmm::FarField far_field = fmm::far_field(t, x, in.mass, opening, in.active, acc, out.phi);
   const auto& nodes = t.nodes();
   const auto& leaves = far_field.near.cells;
   const fmm::NearLists& near_lists = far_field.near;
   const Sinks p = in.sinks();
   const double G = cfg.G;
   std::uint64_t n_near = 0, n_far = 0, n_soft = 0;
-  std::vector<double> phi_all(n, 0.0);
   const auto nl = static_cast<std::int64_t>(leaves.size());
 #pragma omp parallel reduction(+ : n_near, n_far, n_soft)
   {
@@ -504,9 +509,7 @@ GravityResult fmm_gravity(const Inputs& in, std::span<double> zo_out, const Grav
       far.clear();
       for (std::uint32_t e = near_lists.near_offset[l]; e < near_lists.near_offset[l + 1]; ++e) {
         const tree::Node& nd = nodes[near_lists.near_cell[e]];
-        const double gap2 = box_gap2(nd, leaf);
-        const double hs = std::max(nd.h_max, leaf.h_max);
-        if (gap2 > 0 && gap2 >= hs * hs)  // every pair beyond both supports: Newtonian
+        if (tree::beyond_supports(nd, leaf))  // every pair Newtonian
           far.add(p, nd.first, nd.last);
         else
           src.add(p, nd.first, nd.last, with_grad_h<C>);
@@ -517,22 +520,17 @@ GravityResult fmm_gravity(const Inputs& in, std::span<double> zo_out, const Grav
         ++sinks;
         double ax = 0, ay = 0, az = 0, phi = 0;
         n_soft += sum_particle_pairs<S, P, C>(p, i, src, near, far, ax, ay, az, phi);
-        acc.x[i] = G * (ax + far_field.ax[i]);
-        acc.y[i] = G * (ay + far_field.ay[i]);
-        acc.z[i] = G * (az + far_field.az[i]);
-        const double phi_i = G * (phi + far_field.phi[i]);
-        if (!pot.empty()) pot[i] = phi_i;
-        phi_all[i] = phi_i;
+        acc.x[i] = G * (ax + acc.x[i]);
+        acc.y[i] = G * (ay + acc.y[i]);
+        acc.z[i] = G * (az + acc.z[i]);
+        out.phi[i] = G * (phi + out.phi[i]);
       }
       n_near += sinks * src.size();
       n_far += sinks * far.size();
     }
   }
-  // The potential energy in particle order (independent of the thread count).
-  double energy = 0;
-  for (std::size_t i = 0; i < n; ++i) energy += 0.5 * in.mass[i] * phi_all[i];
+  res.potential_energy = out.energy(in);
   res.seconds_walk = now() - t0;
-  res.potential_energy = energy;
   res.particle_interactions = n_near + n_far;
   res.near_interactions = n_near;
   res.softened_interactions = n_soft;
@@ -617,6 +615,25 @@ GravityResult compute_gravity(ConstVec3Span position, std::span<const double> ma
                                                       previous_acc);
   return dispatch_pair<SofteningKind::wendland_c2>(in, zo, config, acc_out, potential_out,
                                                    previous_acc);
+}
+
+std::string solver_problem(const GravityConfig& config) {
+  const bool fmm = config.mode == GravityMode::fmm;
+  if (fmm && !(config.theta < 1))
+    return "opening_angle = " + format_number(config.theta) +
+           " must be below 1 for the fmm (cells would overlap their expansions)";
+  if (fmm && (config.order < fmm::min_order || config.order > fmm::max_order))
+    return "expansion_order = " + std::to_string(config.order) + " must be " +
+           std::to_string(fmm::min_order) + " to " + std::to_string(fmm::max_order);
+  if (fmm && config.relative_alpha > 0)
+    return "relative_criterion = " + format_number(config.relative_alpha) +
+           " is the tree's; the fmm takes accuracy";
+  if (!(config.accuracy >= 0))
+    return "accuracy = " + format_number(config.accuracy) + " must be >= 0";
+  if (!fmm && config.accuracy > 0)
+    return "accuracy = " + format_number(config.accuracy) +
+           " is the fmm's (mode = \"fmm\"); the tree takes relative_criterion";
+  return {};
 }
 
 std::string describe(const GravityConfig& config) {

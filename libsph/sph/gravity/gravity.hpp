@@ -124,10 +124,10 @@ struct GravityResult {
   std::uint64_t particle_interactions = 0;   ///< sink-source pairs summed directly (near + far)
   std::uint64_t near_interactions = 0;       ///< of which from leaves within the supports
   std::uint64_t softened_interactions = 0;   ///< of which within max(R_i, R_j) (all for direct)
-  std::uint64_t multipole_interactions = 0;  ///< sink-node pairs
+  std::uint64_t multipole_interactions = 0;  ///< sink-node pairs (fmm: cell pairs, each once)
   double seconds_tree = 0;                   ///< tree (or its radii, if shared), moments, groups
   double seconds_grad_h = 0;                 ///< the zeta pass of the grad-h terms
-  double seconds_walk = 0;                   ///< walk and sums (or direct sums)
+  double seconds_walk = 0;  ///< walk and sums (direct sums; fmm: expansions and pair sums)
 };
 
 /// Gravitational acceleration (m/s^2) and specific potential (J/kg) of every particle.
@@ -151,6 +151,11 @@ GravityResult compute_gravity(ConstVec3Span position, std::span<const double> ma
                               ConstVec3Span previous_acc = {}, const GradHTerms& grad_h = {},
                               tree::Octree* tree = nullptr,
                               std::span<const std::uint8_t> active = {});
+
+/// What in `config` its solver cannot take, in the scene's key names ("relative_criterion =
+/// 0.001 is the tree's; the fmm takes accuracy"), or empty: the fmm's opening angle below 1 and
+/// its order in range, each solver's own criterion only. compute_gravity refuses the same.
+std::string solver_problem(const GravityConfig& config);
 
 /// The solver in words, for run reports: "tree, opening angle 0.5", "fmm, order 4, opening
 /// angle 0.6, leaf cells of 64", "direct summation".

@@ -13,6 +13,7 @@
 //
 // Children of a node are contiguous in the node array and always have larger indices than
 // their parent (breadth-first allocation), so moments can be accumulated in one reverse pass.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -31,6 +32,24 @@ struct Node {
   bool leaf() const { return nchild == 0; }
   std::uint32_t count() const { return last - first; }
 };
+
+/// Squared gap between the tight boxes of two nodes (0 if they overlap).
+inline double box_gap2(const Node& a, const Node& b) {
+  double gap2 = 0;
+  for (int c = 0; c < 3; ++c) {
+    const double gap = std::max({0.0, a.lo[c] - b.hi[c], b.lo[c] - a.hi[c]});
+    gap2 += gap * gap;
+  }
+  return gap2;
+}
+
+/// Whether every particle pair between two nodes is farther apart than both particles'
+/// support radii: the boxes do not touch and their gap is at least the larger h_max.
+inline bool beyond_supports(const Node& a, const Node& b) {
+  const double gap2 = box_gap2(a, b);
+  const double hs = std::max(a.h_max, b.h_max);
+  return gap2 > 0 && gap2 >= hs * hs;
+}
 
 /// Whether `node` holds a particle marked non-zero in `mask` (an empty mask marks all): the
 /// pair loops skip a group without an active particle (individual time steps).

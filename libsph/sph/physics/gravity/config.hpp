@@ -1,6 +1,7 @@
 #pragma once
 // [self_gravity]: the solver's configuration itself (gravity::GravityConfig: mode, opening
-// angle, relative criterion, G), read in place, plus what only the stage needs: the softening
+// angle, the tree's relative criterion, the fmm's accuracy, expansion order and leaf cells, G),
+// read in place, plus what only the stage needs: the softening
 // choice (kernel softening takes the SPH kernel's own potential, which needs [hydro]'s kernel:
 // the stage resolves it, physics/gravity/self_gravity.hpp), the potential output and the
 // time-step factor. Keys declared once (scene/section_keys.hpp).

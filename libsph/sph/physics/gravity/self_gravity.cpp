@@ -4,7 +4,6 @@
 #include <utility>
 
 #include "sph/core/error.hpp"
-#include "sph/core/format.hpp"
 
 namespace sph::physics {
 
@@ -17,19 +16,8 @@ SelfGravity::SelfGravity(const scene::GravityConfig& g,
       time_step_(std::numeric_limits<double>::infinity()) {
   solver_ = g.solver;
   // Each solver's own opening keys; the other's would be silently ignored.
-  const bool fmm = solver_.mode == gravity::GravityMode::fmm;
-  if (fmm && solver_.relative_alpha > 0)
-    throw InputError(
-        scene_path, "[self_gravity] relative_criterion = " + format_number(solver_.relative_alpha) +
-                        " is the tree's; the fmm takes accuracy");
-  if (!fmm && solver_.accuracy > 0)
-    throw InputError(scene_path, "[self_gravity] accuracy = " + format_number(solver_.accuracy) +
-                                     " is the fmm's (mode = \"fmm\"); the tree takes "
-                                     "relative_criterion");
-  if (fmm && !(solver_.theta < 1))
-    throw InputError(scene_path, "[self_gravity] opening_angle = " + format_number(solver_.theta) +
-                                     " must be below 1 for the fmm (cells would overlap their "
-                                     "expansions)");
+  if (const std::string problem = gravity::solver_problem(solver_); !problem.empty())
+    throw InputError(scene_path, "[self_gravity] " + problem);
   if (!g.kernel_softening) {
     solver_.softening = gravity::SofteningKind::fixed;
   } else {
