@@ -35,7 +35,8 @@ target_compile_options(sph PRIVATE ${SPH_WARNINGS})
 # set errno, a side effect that keeps gcc from vectorising a loop (the hydro loops take their
 # square roots apart for the same reason, forces.cpp). No code reads errno after a sqrt here,
 # and the hardware square root is correctly rounded either way.
-set_source_files_properties(sph/gravity/gravity.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(sph/gravity/gravity.cpp sph/gravity/tree_walk.cpp PROPERTIES
+                            COMPILE_OPTIONS -fno-math-errno)
 if(SPH_NATIVE)
   target_compile_options(sph PUBLIC -march=native)
   target_compile_options(sph_cgal PRIVATE -march=native)

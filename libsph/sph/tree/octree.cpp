@@ -155,7 +155,10 @@ void Octree::fit_internal(bool boxes) {
 }
 
 std::vector<Node> group_nodes(const Octree& tree, std::uint32_t group_size) {
-  const auto& nodes = tree.nodes();
+  return group_nodes(std::span<const Node>(tree.nodes()), group_size);
+}
+
+std::vector<Node> group_nodes(std::span<const Node> nodes, std::uint32_t group_size) {
   std::vector<Node> groups;
   if (nodes.empty()) return groups;
   // Groups are whole subtrees of at most group_size particles; small consecutive siblings are

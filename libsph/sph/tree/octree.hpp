@@ -106,6 +106,8 @@ class Octree {
 /// consecutive siblings merged up to `group_size`; in particle order, partitioning the
 /// particles. Each carries its tight box and h_max (child/nchild are 0).
 std::vector<Node> group_nodes(const Octree& tree, std::uint32_t group_size);
+/// The same over a node array laid out as Octree's (a tree built collectively over ranks).
+std::vector<Node> group_nodes(std::span<const Node> nodes, std::uint32_t group_size);
 
 /// Default `ratio` of split_mixed_groups. Measured on a 1e6-particle giant impact after
 /// contact (bench_neighbours_snapshot): the walks' distance tests 7.96e8 unsplit, 5.88e8 at 2,
