@@ -4,7 +4,8 @@
 # for the Noh implosion (open boundaries) and the Sedov blast and 3D Sod tube (periodic box:
 # halos across its faces), and with time bins with and without the limiter (Sedov, Noh). A 2-rank run stopped at step 30 resumes on 3 ranks to the
 # uninterrupted run's last snapshot. Numerical trouble on one rank ends all of them with the
-# serial run's message and last snapshot. icgen refuses several ranks, and sphrun what it does
+# serial run's message and last snapshot. Self-gravity: the Evrard collapse and a two-body
+# impact (below). icgen refuses several ranks, and sphrun what it does
 # not yet run over them, with one line.
 set -euo pipefail
 : "${ICGEN:?}" "${SPHRUN:?}" "${MPIEXEC:?}" "${SRC_DIR:?}"
@@ -15,6 +16,15 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
+
+same_datasets() {  # same_datasets SNAPSHOT SNAPSHOT LABEL: every particle dataset equal
+  "${PYTHON:-/usr/bin/python3}" - "$1" "$2" "$3" <<'PY' || fail "$3: datasets differ"
+import sys, h5py, numpy as np
+a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
+bad = [k for k in a["PartType0"] if not np.array_equal(a["PartType0"][k][()], b["PartType0"][k][()])]
+assert not bad, "%s: datasets differ: %s" % (sys.argv[3], bad)
+PY
+}
 
 same_run() {  # same_run REFERENCE_DIR RUN_DIR LABEL
   local f
@@ -60,18 +70,51 @@ for limiter in true false; do
   done
 done
 
+# Self-gravity (the tree code over ranks, fetching the leaves each rank's walks open): the
+# Evrard collapse (cubic spline softening with its grad-h terms) on 2-4 ranks, with time bins
+# and the relative opening criterion on 2 and 4; a two-body Tillotson impact on 2 and 3, and
+# stopped on 2 ranks and resumed on 3.
+"$ICGEN" evrard --particles 4000 -o evrard.h5 2>/dev/null
+evrard=$SRC_DIR/scripts/record-compare.d/evrard.toml
+"$SPHRUN" "$evrard" --ic evrard.h5 --out evrard_serial --quiet --set run.t_end=0.4
+evrard_bins=(--set run.t_end=0.8 --set self_gravity.relative_criterion=0.005
+  --set run.time_bins=true)
+"$SPHRUN" "$evrard" --ic evrard.h5 --out evrard_bins_serial --quiet "${evrard_bins[@]}"
+for n in 2 3 4; do
+  launch $n "$SPHRUN" "$evrard" --ic evrard.h5 --out evrard_$n --quiet --set run.t_end=0.4
+  same_run evrard_serial evrard_$n "Evrard on $n ranks"
+done
+for n in 2 4; do
+  launch $n "$SPHRUN" "$evrard" --ic evrard.h5 --out evrard_bins_$n --quiet "${evrard_bins[@]}"
+  same_run evrard_bins_serial evrard_bins_$n "Evrard with bins and the relative criterion, $n ranks"
+done
+body=(--mass 0.107 --mass-unit earth --layer iron:0.3 --layer granite --particles 3000)
+"$ICGEN" body "${body[@]}" --seed 1 -o target.h5 2>/dev/null
+"$ICGEN" body "${body[@]}" --seed 2 -o impactor.h5 2>/dev/null
+"$ICGEN" impact --target target.h5 --impactor impactor.h5 --speed 1.2 --speed-unit vesc \
+  --angle 45 -o impact.h5 2>/dev/null
+impact=$SRC_DIR/samples/giant-impact/scene.toml
+impact_set=(--set hydro.density_estimate=standard --set run.t_end=1200
+  --set run.snapshot_every=600 --set run.checkpoint_every=0)
+"$SPHRUN" "$impact" --ic impact.h5 --out impact_serial --quiet "${impact_set[@]}"
+for n in 2 3; do
+  launch $n "$SPHRUN" "$impact" --ic impact.h5 --out impact_$n --quiet "${impact_set[@]}"
+  same_run impact_serial impact_$n "two-body impact with self-gravity on $n ranks"
+done
+launch 2 "$SPHRUN" "$impact" --ic impact.h5 --out impact_resumed --quiet "${impact_set[@]}" \
+  --set run.max_steps=20 --set run.checkpoint_every=100000
+[ -f impact_resumed/checkpoint.h5 ] || fail "no checkpoint of the impact on 2 ranks"
+launch 3 "$SPHRUN" "$impact" --resume impact_resumed --quiet --set run.max_steps=0
+same_datasets impact_serial/snapshot_0002.h5 impact_resumed/snapshot_0002.h5 \
+  "the impact stopped on 2 ranks and resumed on 3"
+
 # Stopped on 2 ranks, resumed on 3.
 launch 2 "$SPHRUN" "$noh" --ic noh.h5 --out resumed --quiet --set run.max_steps=30 \
   --set run.checkpoint_every=1000
 [ -f resumed/checkpoint.h5 ] || fail "no checkpoint after 30 steps on 2 ranks"
 launch 3 "$SPHRUN" "$noh" --resume resumed --quiet --set run.max_steps=0
 last=$(cd noh_serial && ls snapshot_*.h5 | tail -1)
-"${PYTHON:-/usr/bin/python3}" - noh_serial/$last resumed/$last <<'PY'
-import sys, h5py, numpy as np
-a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
-bad = [k for k in a["PartType0"] if not np.array_equal(a["PartType0"][k][()], b["PartType0"][k][()])]
-assert not bad, "resumed on 3 ranks: datasets differ: %s" % bad
-PY
+same_datasets noh_serial/$last resumed/$last "Noh stopped on 2 ranks and resumed on 3"
 
 # Trouble on one rank ends every rank, with the serial run's message, after the last snapshot:
 # a particle at the far corner (the last rank's) with u = 1e305 makes forces infinite.
@@ -125,10 +168,11 @@ status=0
 launch 2 "$ICGEN" profile --mass 0.1 --layer granite > /dev/null 2> err.txt || status=$?
 [ "$status" -ne 0 ] && [ "$(grep -c 'icgen runs as one process' err.txt)" -eq 1 ] ||
   fail "icgen on 2 ranks: exit $status, $(cat err.txt)"
-printf '[run]\nt_end = 0.1\n[hydro]\n[self_gravity]\n' > gravity.toml
+printf '[run]\nt_end = 0.1\n[hydro]\n[self_gravity]\nmode = "fmm"\n' > gravity.toml
 status=0
 launch 2 "$SPHRUN" gravity.toml --ic noh.h5 --out g > /dev/null 2> err.txt || status=$?
-[ "$status" -ne 0 ] && [ "$(grep -c 'do not support \[self_gravity\]' err.txt)" -eq 1 ] ||
-  fail "gravity on 2 ranks: exit $status, $(cat err.txt)"
+[ "$status" -ne 0 ] &&
+  [ "$(grep -c 'do not support \[self_gravity\] mode other than "tree"' err.txt)" -eq 1 ] ||
+  fail "the fmm on 2 ranks: exit $status, $(cat err.txt)"
 [ ! -e g ] || fail "a refused run created its output folder"
-echo "mpi runs: Noh, Sedov and 3D Sod on 1-4 ranks equal the serial runs; resumed on 3 ranks"
+echo "mpi runs: Noh, Sedov, 3D Sod, Evrard and an impact with gravity over ranks equal the serial runs; resumed on 3 ranks"

@@ -769,7 +769,8 @@ class Simulation {
       if (unsupported) missing += (missing.empty() ? "" : ", ") + std::string(what);
     };
     refuse(!scene_.hydro, "scenes without [hydro]");
-    refuse(scene_.self_gravity.has_value(), "[self_gravity]");
+    refuse(scene_.self_gravity && scene_.self_gravity->solver.mode != gravity::GravityMode::tree,
+           "[self_gravity] mode other than \"tree\"");
     refuse(scene_.strength.has_value(), "[strength]");
     refuse(scene_.fracture.has_value(), "[fracture]");
     refuse(scene_.hydro && scene_.hydro->density_estimate != physics::DensityEstimate::standard,

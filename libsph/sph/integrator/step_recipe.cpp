@@ -244,6 +244,12 @@ void StepRecipe::sort_and_build_tree(Particles& p, bool keep_previous_accelerati
     auto t = timer.time(Phase::sort);
     domain_->decompose(p);
     domain_->exchange_halos(p, support_radii(p));
+    if (keep_previous_acceleration) {  // the copy above was in the order before migration
+      const auto a = std::as_const(p).vec(Field::acceleration);
+      prev_x_.assign(a.x.begin(), a.x.end());
+      prev_y_.assign(a.y.begin(), a.y.end());
+      prev_z_.assign(a.z.begin(), a.z.end());
+    }
   } else if (!scene_.hydro && !tree_gravity) {
     return;
   } else {
@@ -346,8 +352,11 @@ void StepRecipe::forces(Particles& p) {
 }
 
 void StepRecipe::gravity(Particles& p, bool relative) {
-  const gravity::GravityResult r = self_gravity_->apply(
-      p, relative ? ConstVec3Span{prev_x_, prev_y_, prev_z_} : ConstVec3Span{}, &tree_, active_);
+  const ConstVec3Span prev = relative ? ConstVec3Span{prev_x_, prev_y_, prev_z_} : ConstVec3Span{};
+  const gravity::GravityResult r =
+      domain_ ? self_gravity_->apply_over_ranks(p, prev, domain_->keys(), domain_->owned(), active_,
+                                                active_at_.has_value(), domain_->comm())
+              : self_gravity_->apply(p, prev, &tree_, active_);
   gravity_totals_.seconds_tree += r.seconds_tree;
   gravity_totals_.seconds_grad_h += r.seconds_grad_h;
   gravity_totals_.seconds_walk += r.seconds_walk;

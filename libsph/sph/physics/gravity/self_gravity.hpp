@@ -9,6 +9,7 @@
 
 #include "sph/core/particles.hpp"
 #include "sph/gravity/gravity.hpp"
+#include "sph/parallel/communicator.hpp"
 #include "sph/scene/scene.hpp"
 #include "sph/tree/octree.hpp"
 
@@ -27,6 +28,17 @@ class SelfGravity {
   gravity::GravityResult apply(Particles& p, ConstVec3Span previous_acc, tree::Octree* tree,
                                std::span<const std::uint8_t> active = {});
 
+  /// The same over MPI ranks (parallel/distributed_gravity.hpp): `p` holds this rank's
+  /// particles (`owned`) and halos in the global order, `keys` beside them; only the owned
+  /// ones (of those, the ones `active` marks; empty: all) get gravity, the serial run's bits.
+  /// `per_particle`: the criterion per particle (time bins, in the owned particles' order),
+  /// else the global one (a minimum over the ranks). Collective.
+  gravity::GravityResult apply_over_ranks(Particles& p, ConstVec3Span previous_acc,
+                                          std::span<const std::uint64_t> keys,
+                                          std::span<const std::uint8_t> owned,
+                                          std::span<const std::uint8_t> active, bool per_particle,
+                                          const parallel::Communicator& comm);
+
   /// The gravity criterion of the last apply() (infinity before the first).
   double time_step() const { return time_step_; }
   /// The same criterion per particle (individual time steps), set for the last apply()'s
@@ -40,6 +52,8 @@ class SelfGravity {
   bool relative_criterion() const { return solver_.relative_alpha > 0 || solver_.accuracy > 0; }
 
  private:
+  gravity::GradHTerms grad_h_of(const Particles& p) const;
+
   gravity::GravityConfig solver_;
   double time_step_factor_;
   bool grad_h_terms_;  // kernel softening with h following the density (3D hydro, free h)
