@@ -223,7 +223,9 @@ TEST(DistributedGravity, EqualsTheSerialTreeCodeBitForBit) {
 
 TEST(DistributedGravity, TheCloudHasStraddlingAndSplitGroups) {
   const HardCloud c = hard_cloud(12000);
-  if (world().size() > 1) EXPECT_GE(straddling_groups(c.all, c.box, c.d, cases()[0].config), 1);
+  if (world().size() > 1) {
+    EXPECT_GE(straddling_groups(c.all, c.box, c.d, cases()[0].config), 1);
+  }
   // Split groups (the wide particles among compact ones).
   Particles ref = c.all;
   std::vector<std::uint64_t> keys = morton_keys(std::as_const(ref).vec(Field::position), c.box);

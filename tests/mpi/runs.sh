@@ -72,8 +72,9 @@ done
 
 # Self-gravity (the tree code over ranks, fetching the leaves each rank's walks open): the
 # Evrard collapse (cubic spline softening with its grad-h terms) on 2-4 ranks, with time bins
-# and the relative opening criterion on 2 and 4; a two-body Tillotson impact on 2 and 3, and
-# stopped on 2 ranks and resumed on 3.
+# and the relative opening criterion on 2 and 4; the giant-impact sample's scene (interface
+# density: its sweeps refresh the halos) on a 6000-particle two-body impact on 2 and 3, and
+# stopped on 2 ranks and resumed on 3; the continuity density with time bins on 3.
 "$ICGEN" evrard --particles 4000 -o evrard.h5 2>/dev/null
 evrard=$SRC_DIR/scripts/record-compare.d/evrard.toml
 "$SPHRUN" "$evrard" --ic evrard.h5 --out evrard_serial --quiet --set run.t_end=0.4
@@ -94,13 +95,17 @@ body=(--mass 0.107 --mass-unit earth --layer iron:0.3 --layer granite --particle
 "$ICGEN" impact --target target.h5 --impactor impactor.h5 --speed 1.2 --speed-unit vesc \
   --angle 45 -o impact.h5 2>/dev/null
 impact=$SRC_DIR/samples/giant-impact/scene.toml
-impact_set=(--set hydro.density_estimate=standard --set run.t_end=1200
-  --set run.snapshot_every=600 --set run.checkpoint_every=0)
+impact_set=(--set run.t_end=1200 --set run.snapshot_every=600 --set run.checkpoint_every=0)
 "$SPHRUN" "$impact" --ic impact.h5 --out impact_serial --quiet "${impact_set[@]}"
 for n in 2 3; do
   launch $n "$SPHRUN" "$impact" --ic impact.h5 --out impact_$n --quiet "${impact_set[@]}"
   same_run impact_serial impact_$n "two-body impact with self-gravity on $n ranks"
 done
+# The continuity density (evolved, staged over each particle's step) with time bins.
+continuity=("${impact_set[@]}" --set hydro.density_estimate=continuity --set run.time_bins=true)
+"$SPHRUN" "$impact" --ic impact.h5 --out continuity_serial --quiet "${continuity[@]}"
+launch 3 "$SPHRUN" "$impact" --ic impact.h5 --out continuity_3 --quiet "${continuity[@]}"
+same_run continuity_serial continuity_3 "continuity density with time bins on 3 ranks"
 launch 2 "$SPHRUN" "$impact" --ic impact.h5 --out impact_resumed --quiet "${impact_set[@]}" \
   --set run.max_steps=20 --set run.checkpoint_every=100000
 [ -f impact_resumed/checkpoint.h5 ] || fail "no checkpoint of the impact on 2 ranks"
@@ -175,4 +180,9 @@ launch 2 "$SPHRUN" gravity.toml --ic noh.h5 --out g > /dev/null 2> err.txt || st
   [ "$(grep -c 'do not support \[self_gravity\] mode other than "tree"' err.txt)" -eq 1 ] ||
   fail "the fmm on 2 ranks: exit $status, $(cat err.txt)"
 [ ! -e g ] || fail "a refused run created its output folder"
+status=0
+launch 2 "$SPHRUN" "$noh" --ic noh.h5 --out c --set hydro.density_estimate=continuity \
+  > /dev/null 2> err.txt || status=$?
+[ "$status" -ne 0 ] && [ "$(grep -c 'continuity.*without densities' err.txt)" -eq 1 ] ||
+  fail "continuity from a file without densities on 2 ranks: exit $status, $(cat err.txt)"
 echo "mpi runs: Noh, Sedov, 3D Sod, Evrard and an impact with gravity over ranks equal the serial runs; resumed on 3 ranks"

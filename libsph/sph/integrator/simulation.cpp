@@ -218,6 +218,8 @@ class Simulation {
     if (comm_.distributed()) {
       updates = static_cast<double>(comm_.sum(static_cast<std::int64_t>(updates)));
       s.updates_per_second = s.wall_seconds > 0 ? updates / s.wall_seconds : 0;
+      s.omega_floored = comm_.sum(s.omega_floored);
+      s.interface_floored = comm_.sum(s.interface_floored);
     }
     s.particle_updates = updates;
     s.particle_updates_global = updates_global_;
@@ -773,8 +775,9 @@ class Simulation {
            "[self_gravity] mode other than \"tree\"");
     refuse(scene_.strength.has_value(), "[strength]");
     refuse(scene_.fracture.has_value(), "[fracture]");
-    refuse(scene_.hydro && scene_.hydro->density_estimate != physics::DensityEstimate::standard,
-           "[hydro] density_estimate other than \"standard\"");
+    refuse(recipe_.continuity_started_from_sums(),
+           "[hydro] density_estimate = \"continuity\" from initial conditions without "
+           "densities (the kernel sum that starts it needs the whole body)");
     refuse(in_memory(), "runs in memory (icgen --relax)");
     if (!missing.empty())
       throw InputError(scene_.path, "runs over " + std::to_string(comm_.size()) +

@@ -289,17 +289,20 @@ void StepRecipe::build_tree(const Particles& p, PhaseTimer& timer) {
 void StepRecipe::distributed_density(Particles& p, long step, double time, PhaseTimer& timer) {
   const parallel::Communicator& comm = domain_->comm();
   const double gamma = kernels::kernel_gamma(scene_.hydro->kernel, scene_.run.dimension);
-  std::vector<double> start_h;  // the owned particles' h at the step's start
+  // The owned particles' h and rho at the step's start: a restart begins from them (the
+  // interface estimate's sweeps start from the density on entry).
+  std::vector<double> start_h, start_rho;
   {
     const auto h = std::as_const(p).real(Field::smoothing_length);
+    const auto rho = std::as_const(p).real(Field::density);
     const auto owned = domain_->owned();
     for (std::size_t i = 0; i < p.size(); ++i)
-      if (owned[i]) start_h.push_back(h[i]);
+      if (owned[i]) start_h.push_back(h[i]), start_rho.push_back(rho[i]);
   }
   for (int attempt = 0;; ++attempt) {
     {
       auto t = timer.time(Phase::density);
-      parallel::agreed(comm, [&] { density(p, step, time); });
+      parallel::agreed(comm, [&] { density(p, step, time, /*defer_interface=*/true); });
     }
     // Supports grown past the halos' reach, and the supports to find new halos for.
     const auto h = std::as_const(p).real(Field::smoothing_length);
@@ -313,13 +316,18 @@ void StepRecipe::distributed_density(Particles& p, long step, double time, Phase
       grown = grown || gamma * h[i] > domain_->reach() * found[k];
       ++k;
     }
-    if (!comm.any(grown)) return;
+    if (!comm.any(grown)) {
+      auto t = timer.time(Phase::density);
+      interface_sweeps_over_ranks(p);
+      return;
+    }
     if (attempt == 4)
       throw NumericalError("smoothing lengths kept growing past the halos' reach at step " +
                            std::to_string(step) + ", t = " + std::to_string(time) + " s");
     auto t = timer.time(Phase::sort);
     domain_->drop_halos(p);
     std::copy(start_h.begin(), start_h.end(), p.real(Field::smoothing_length).begin());
+    std::copy(start_rho.begin(), start_rho.end(), p.real(Field::density).begin());
     domain_->exchange_halos(p, support);
     build_tree(p, timer);
     select_active(p, active_at_);
@@ -327,10 +335,10 @@ void StepRecipe::distributed_density(Particles& p, long step, double time, Phase
   }
 }
 
-void StepRecipe::density(Particles& p, long step, double time) {
+void StepRecipe::density(Particles& p, long step, double time, bool defer_interface) {
   try {
     density_stats_ = physics::compute_density(p, search_, *scene_.hydro, scene_.run.dimension,
-                                              active_, step_length_);
+                                              active_, step_length_, defer_interface);
     density_floors_.omega +=
         static_cast<long>(density_stats_.omega_floored + density_stats_.interface_omega_floored);
     density_floors_.interface += static_cast<long>(density_stats_.interface_floored);
@@ -339,6 +347,19 @@ void StepRecipe::density(Particles& p, long step, double time) {
     m << e.what() << " at step " << step << ", t = " << time << " s";
     throw NumericalError(m.str());
   }
+}
+
+// The interface estimate's sweeps over ranks, once the halos cover every support: each
+// sweep's densities reach the halos before the next (physics/hydro/density.hpp).
+void StepRecipe::interface_sweeps_over_ranks(Particles& p) {
+  if (scene_.hydro->density_estimate != physics::DensityEstimate::interface) return;
+  const parallel::Communicator& comm = domain_->comm();
+  const physics::HaloSync sync{[&](std::span<double> v) { domain_->refresh_values(v); },
+                               [&](double x) { return comm.max(x); }};
+  physics::DensityStats& s = density_stats_;
+  physics::interface_sweeps_over_ranks(p, *scene_.hydro, scene_.run.dimension, sync, s);
+  density_floors_.omega += static_cast<long>(s.interface_omega_floored);
+  density_floors_.interface += static_cast<long>(s.interface_floored);
 }
 
 void StepRecipe::forces(Particles& p) {
@@ -385,6 +406,7 @@ void StepRecipe::start_continuity(Particles& p, bool has_density) {
   const bool usable =
       has_density && std::all_of(rho.begin(), rho.end(), [](double r) { return r > 0; });
   if (usable) return;
+  continuity_summed_ = true;
   physics::HydroConfig summed = *scene_.hydro;
   summed.density_estimate = physics::DensityEstimate::standard;
   tree::NeighbourSearch search(boundary_);

@@ -101,6 +101,9 @@ class StepRecipe {
   /// The initial conditions' fields that no stage of this scene keeps current, dropped at
   /// set-up so that snapshots never repeat them as this run's.
   const std::vector<Field>& dropped_fields() const { return dropped_; }
+  /// Whether the continuity density started from kernel sums (the initial conditions had no
+  /// usable densities): over ranks the sums of a rank's share would be wrong.
+  bool continuity_started_from_sums() const { return continuity_summed_; }
   /// Gravity's own split of its time and its interactions, over the run.
   const GravityTotals& gravity_totals() const { return gravity_totals_; }
   /// Bytes of what the recipe keeps between steps besides the particle fields: the step's
@@ -119,7 +122,8 @@ class StepRecipe {
  private:
   void drop_stale_fields(Particles& p);
   void sort_and_build_tree(Particles& p, bool keep_previous_acceleration, PhaseTimer& timer);
-  void density(Particles& p, long step, double time);
+  void density(Particles& p, long step, double time, bool defer_interface = false);
+  void interface_sweeps_over_ranks(Particles& p);
   void distributed_density(Particles& p, long step, double time, PhaseTimer& timer);
   void build_tree(const Particles& p, PhaseTimer& timer);
   void forces(Particles& p);
@@ -147,7 +151,8 @@ class StepRecipe {
   GravityTotals gravity_totals_;
   DensityFloors density_floors_;
   std::vector<Field> dropped_;
-  std::vector<std::uint8_t> active_;       // empty: all active
+  std::vector<std::uint8_t> active_;  // empty: all active
+  bool continuity_summed_ = false;
   std::optional<std::int64_t> active_at_;  // the step's active time (time bins), or none
   StepLengths lengths_;                    // the step's lengths (for a density restart)
   physics::SolidMaterials solids_;         // [strength]: the solids among the run's materials

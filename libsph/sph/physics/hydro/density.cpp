@@ -319,8 +319,11 @@ struct DensitySolver {
 // Omega_i = 1 + h_i/(d rho_i) d rho_i/dh_i with d rho_i/dh_i = (dS_i/dh + rho_i dF_i/dh)/(1 - F_i)
 // at fixed foreign densities. `buffers` hold what the final sums of the standard solve
 // collected.
+// Over ranks (`sync`): the halos' entries of the sweeps' densities are their owners', the
+// stopping test takes the largest change of every rank.
 void interface_sweeps(std::span<double> rho, std::span<double> omega, std::span<const double> h,
-                      int dim, bool fixed_h, InterfaceScratch& scratch, DensityStats& stats) {
+                      int dim, bool fixed_h, InterfaceScratch& scratch, DensityStats& stats,
+                      const HaloSync* sync = nullptr) {
   std::vector<InterfaceBuffer>& buffers = scratch.buffers;
   // All segments in particle order (each particle has at most one): the sweeps and their sums
   // then do not depend on which thread collected what.
@@ -335,7 +338,7 @@ void interface_sweeps(std::span<double> rho, std::span<double> omega, std::span<
             [](const Ref& a, const Ref& b) { return a.b->segments[a.s].i < b.b->segments[b.s].i; });
   const auto m = static_cast<std::int64_t>(refs.size());
   stats.interface_particles = refs.size();
-  if (m == 0) return;
+  if (sync ? sync->max(static_cast<double>(m)) == 0 : m == 0) return;
   // Start: the standard densities, and for interface particles the density the field held on
   // entry (last step's interface density, or the initial conditions') when it is a plausible
   // one: the fixed point is the same, found in fewer sweeps.
@@ -351,6 +354,7 @@ void interface_sweeps(std::span<double> rho, std::span<double> omega, std::span<
     if (std::isfinite(w) && w > 0.5 * rho[i] && w < 2.0 * rho[i]) old_rho[i] = w;
     pairs += ref.b->segments[ref.s].count;
   }
+  if (sync) sync->refresh(old_rho);
   inv.resize(old_rho.size());
   for (std::size_t i = 0; i < inv.size(); ++i) inv[i] = 1.0 / old_rho[i];
   // Parallel only where a sweep is worth a fork (tens of microseconds).
@@ -378,6 +382,11 @@ void interface_sweeps(std::span<double> rho, std::span<double> omega, std::span<
       const std::uint32_t i = refs[t].b->segments[refs[t].s].i;
       old_rho[i] = next[t];
       inv[i] = 1.0 / next[t];
+    }
+    if (sync) {
+      sync->refresh(old_rho);
+      for (std::size_t i = 0; i < inv.size(); ++i) inv[i] = 1.0 / old_rho[i];
+      change = sync->max(change);
     }
     stats.interface_sweeps = static_cast<std::size_t>(sweep);
     stats.interface_change = change;
@@ -412,7 +421,8 @@ void interface_sweeps(std::span<double> rho, std::span<double> omega, std::span<
 
 template <class K, int Dim>
 DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::HydroConfig& cfg,
-                 std::span<const std::uint8_t> active, std::span<const double> step_length) {
+                 std::span<const std::uint8_t> active, std::span<const double> step_length,
+                 bool defer_interface) {
   const std::size_t n = p.size();
   const Particles& cp = p;
   const bool interface = cfg.density_estimate == scene::DensityEstimate::interface;
@@ -552,7 +562,7 @@ DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::Hydro
           " m; set [hydro] h_max to bound isolated particles)");
     }
   }
-  if (interface)
+  if (interface && !defer_interface)
     interface_sweeps(p.real(Field::density), p.real(Field::grad_h),
                      cp.real(Field::smoothing_length), Dim, cfg.fixed_h, scratch, stats);
   // The staged density is the step's result: h follows it (the next stages re-support the
@@ -566,7 +576,7 @@ DensityStats run(Particles& p, tree::NeighbourSearch& search, const scene::Hydro
 DensityStats compute_density(Particles& p, tree::NeighbourSearch& search,
                              const scene::HydroConfig& config, int dimension,
                              std::span<const std::uint8_t> active,
-                             std::span<const double> step_length) {
+                             std::span<const double> step_length, bool defer_interface) {
   if (!active.empty() && active.size() != p.size())
     throw std::invalid_argument(
         "compute_density: the active mask must have one entry per particle");
@@ -579,8 +589,16 @@ DensityStats compute_density(Particles& p, tree::NeighbourSearch& search,
                      "needs the particles' material IDs");
   return kernels::with_kernel(config.kernel, dimension, [&](auto kernel) {
     using K = decltype(kernel);
-    return run<K, K::dim>(p, search, config, active, step_length);
+    return run<K, K::dim>(p, search, config, active, step_length, defer_interface);
   });
+}
+
+void interface_sweeps_over_ranks(Particles& p, const scene::HydroConfig& config, int dimension,
+                                 const HaloSync& sync, DensityStats& stats) {
+  if (config.density_estimate != scene::DensityEstimate::interface) return;
+  interface_sweeps(p.real(Field::density), p.real(Field::grad_h),
+                   std::as_const(p).real(Field::smoothing_length), dimension, config.fixed_h,
+                   interface_scratch(), stats, &sync);
 }
 
 }  // namespace sph::physics

@@ -7,6 +7,7 @@
 // and the velocity divergence and curl that the Balsara switch needs.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 
 #include "sph/core/particles.hpp"
@@ -48,9 +49,29 @@ struct DensityStats {
 /// from the half-step velocities at the step's middle, x_ij - (dt_i/2) v_ij (the exponential:
 /// exact for a uniform divergence, and never negative); density_rate = R_i. Without a step
 /// (empty, or 0: a run's first call) rho stays and R_i is that of the current velocities.
+/// `defer_interface`: the interface estimate's sweeps are left to interface_sweeps_over_ranks
+/// (the densities are then the standard estimate's until it runs).
 DensityStats compute_density(Particles& p, tree::NeighbourSearch& search,
                              const scene::HydroConfig& config, int dimension,
                              std::span<const std::uint8_t> active = {},
-                             std::span<const double> step_length = {});
+                             std::span<const double> step_length = {},
+                             bool defer_interface = false);
+
+/// What the interface sweeps need over MPI ranks: each sweep reads its foreign neighbours'
+/// densities of the previous sweep, halos among them. `refresh` brings the owners' values of
+/// an array beside the particles held to the halos' entries; `max` is the largest of a value
+/// over the ranks. Both collective.
+struct HaloSync {
+  std::function<void(std::span<double>)> refresh;
+  std::function<double(double)> max;
+};
+
+/// The interface estimate's sweeps of the last compute_density(..., defer_interface = true)
+/// on this thread, over ranks: the halos' densities refreshed before the first sweep and after
+/// each, the sweeps stopped when the largest change over every rank is below the tolerance;
+/// the owned particles' densities and Omega equal a one-process solve's bit for bit. Adds to
+/// `stats`' interface counts. Collective.
+void interface_sweeps_over_ranks(Particles& p, const scene::HydroConfig& config, int dimension,
+                                 const HaloSync& sync, DensityStats& stats);
 
 }  // namespace sph::physics
