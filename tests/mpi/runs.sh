@@ -113,6 +113,36 @@ launch 3 "$SPHRUN" "$impact" --resume impact_resumed --quiet --set run.max_steps
 same_datasets impact_serial/snapshot_0002.h5 impact_resumed/snapshot_0002.h5 \
   "the impact stopped on 2 ranks and resumed on 3"
 
+# Solid bodies: a basalt impactor into a 10 km basalt body ([strength] with the
+# correction matrices and stress its passes refresh on the halos, [fracture] with the flaws
+# icgen seeds, self-gravity, the continuity density) on 2 and 3 ranks, and with time bins on 3
+# (ranks whose own solids all wait still make their matrices for the others).
+"$ICGEN" body --radius 10 --layer basalt --particles 2000 --flaws --flaw-seed 11 \
+  -o rock.h5 2>/dev/null
+"$ICGEN" body --radius 3 --layer basalt --particles 300 --flaws --flaw-seed 2 -o pebble.h5 \
+  2>/dev/null
+"$ICGEN" impact --target rock.h5 --impactor pebble.h5 --speed 3000 --angle 30 -o rocks.h5 \
+  2>/dev/null
+printf '%s\n' '[run]' 't_end = 1.0' 'snapshot_every = 0.5' 'checkpoint_every = 0' '[hydro]' \
+  'density_estimate = "continuity"' '[artificial_viscosity]' '[self_gravity]' '[strength]' \
+  '[fracture]' > solid.toml
+"$SPHRUN" solid.toml --ic rocks.h5 --out solid_serial --quiet
+for n in 2 3; do
+  launch $n "$SPHRUN" solid.toml --ic rocks.h5 --out solid_$n --quiet
+  same_run solid_serial solid_$n "strength and fracture on $n ranks"
+done
+"$SPHRUN" solid.toml --ic rocks.h5 --out solid_bins_serial --quiet --set run.time_bins=true
+launch 3 "$SPHRUN" solid.toml --ic rocks.h5 --out solid_bins_3 --quiet --set run.time_bins=true
+same_run solid_bins_serial solid_bins_3 "strength and fracture with time bins on 3 ranks"
+"${PYTHON:-/usr/bin/python3}" - solid_serial/snapshot_0002.h5 <<'PY'
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1]) as f:
+    p = f["PartType0"]
+    broken = int((p["Damages"][()] > 0.5).sum())
+    stress = float(np.abs(p["DeviatoricStresses"][()]).max())
+assert broken > 20 and stress > 1e8, f"the solid test does not test: {broken} broken, |S| {stress:g}"
+PY
+
 # Stopped on 2 ranks, resumed on 3.
 launch 2 "$SPHRUN" "$noh" --ic noh.h5 --out resumed --quiet --set run.max_steps=30 \
   --set run.checkpoint_every=1000
@@ -180,9 +210,14 @@ launch 2 "$SPHRUN" gravity.toml --ic noh.h5 --out g > /dev/null 2> err.txt || st
   [ "$(grep -c 'do not support \[self_gravity\] mode other than "tree"' err.txt)" -eq 1 ] ||
   fail "the fmm on 2 ranks: exit $status, $(cat err.txt)"
 [ ! -e g ] || fail "a refused run created its output folder"
+"$ICGEN" body --radius 10 --layer basalt --particles 500 -o plain.h5 2>/dev/null
+status=0
+launch 2 "$SPHRUN" solid.toml --ic plain.h5 --out f > /dev/null 2> err.txt || status=$?
+[ "$status" -ne 0 ] && [ "$(grep -c 'fracture\] from initial conditions without flaws' err.txt)" -eq 1 ] ||
+  fail "fracture without flaws on 2 ranks: exit $status, $(cat err.txt)"
 status=0
 launch 2 "$SPHRUN" "$noh" --ic noh.h5 --out c --set hydro.density_estimate=continuity \
   > /dev/null 2> err.txt || status=$?
 [ "$status" -ne 0 ] && [ "$(grep -c 'continuity.*without densities' err.txt)" -eq 1 ] ||
   fail "continuity from a file without densities on 2 ranks: exit $status, $(cat err.txt)"
-echo "mpi runs: Noh, Sedov, 3D Sod, Evrard and an impact with gravity over ranks equal the serial runs; resumed on 3 ranks"
+echo "mpi runs: Noh, Sedov, 3D Sod, Evrard, impacts with gravity, strength and fracture over ranks equal the serial runs; resumed on 3 ranks"

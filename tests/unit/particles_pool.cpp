@@ -168,6 +168,35 @@ TEST(ParticlesPool, SelectKeepsThePoolWhole) {
   }
 }
 
+TEST(ParticlesPool, CompactWritesThePoolInParticleOrder) {
+  Particles p = test::random_particles(40);
+  add_flaws(p);  // the pool in reverse particle order
+  std::vector<std::size_t> order(p.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = (7 * i) % order.size();
+  p.permute(order);
+  std::vector<std::uint8_t> keep(p.size(), 0);
+  for (std::size_t i = 0; i < keep.size(); i += 3) keep[i] = 1;
+  p.select(keep);
+  const auto before = thresholds_by_id(p);
+  p.compact_pools();
+  // Particle i's entries follow particle i - 1's, the dropped ones' are gone, each particle
+  // keeps its own thresholds.
+  std::vector<double> expected;
+  std::int64_t next = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_EQ(p.integer(Field::first_flaw_index)[i], next) << i;
+    next += p.integer(Field::flaw_count)[i];
+    const auto mine = before.at(p.integer(Field::particle_id)[i]);
+    expected.insert(expected.end(), mine.begin(), mine.end());
+    EXPECT_EQ(thresholds_of(p, i), mine) << i;
+  }
+  EXPECT_TRUE(same_bytes(expected, p.pool(pool_field)));
+  // Compacting again changes nothing.
+  const auto pool = pool_copy(p);
+  p.compact_pools();
+  EXPECT_TRUE(same_bytes(pool, p.pool(pool_field)));
+}
+
 TEST(ParticlesPool, AppendConcatenatesPoolsAndOffsetsTheFirstIndices) {
   Particles a = test::random_particles(9, 1);
   Particles b = test::random_particles(13, 2);

@@ -187,6 +187,26 @@ void Particles::select(std::span<const std::uint8_t> keep) {
   size_ = order.size();
 }
 
+void Particles::compact_pools() {
+  for (Field f : fields()) {
+    if (info(f).kind != FieldKind::pool) continue;
+    const PoolIndex ix = pool_index_of(f);
+    auto first = integer(ix.first);
+    const auto count = std::as_const(*this).integer(ix.count);
+    const std::vector<double>& old = storage_[index(f)].real[0];
+    std::vector<double> packed;
+    for (std::size_t i = 0; i < size_; ++i) {
+      const auto at = static_cast<std::size_t>(first[i]);
+      first[i] = static_cast<std::int64_t>(packed.size());
+      if (count[i] <= 0) continue;
+      packed.insert(
+          packed.end(), old.begin() + static_cast<std::ptrdiff_t>(at),
+          old.begin() + static_cast<std::ptrdiff_t>(at + static_cast<std::size_t>(count[i])));
+    }
+    storage_[index(f)].real[0] = std::move(packed);
+  }
+}
+
 std::size_t Particles::bytes_per_particle() const {
   std::size_t bytes = 0;
   for (Field f : fields()) {

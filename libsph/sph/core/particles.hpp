@@ -75,6 +75,10 @@ class Particles {
   /// Keep only particles whose `keep` flag is set, in order. Pools stay whole (entries of
   /// dropped particles remain, unreferenced).
   void select(std::span<const std::uint8_t> keep);
+  /// Rewrite every pool in particle order (particle i's entries follow particle i - 1's; first
+  /// indices become running sums of the counts), dropping unreferenced entries: the layout a
+  /// file gets, whatever order and selections the particles went through.
+  void compact_pools();
 
   /// Bytes of field storage per particle (for benchmarks). Pools are not per particle and
   /// not included: pool_bytes() gives their total.

@@ -680,6 +680,9 @@ class Simulation {
   bool in_memory() const { return !options_.write_files; }
 
   std::string write_snapshot_now() {
+    // Pools in particle order: a file's layout does not depend on the run's history (nor on
+    // the ranks that held the particles).
+    p_.compact_pools();
     io::Snapshot frame;
     frame.header = header_;
     frame.header.time = time_;
@@ -722,6 +725,7 @@ class Simulation {
 
   void write_checkpoint() {
     auto t = timer_.time(Phase::io);
+    p_.compact_pools();
     RunState r;
     r.step = step_;
     r.time = time_;
@@ -773,8 +777,8 @@ class Simulation {
     refuse(!scene_.hydro, "scenes without [hydro]");
     refuse(scene_.self_gravity && scene_.self_gravity->solver.mode != gravity::GravityMode::tree,
            "[self_gravity] mode other than \"tree\"");
-    refuse(scene_.strength.has_value(), "[strength]");
-    refuse(scene_.fracture.has_value(), "[fracture]");
+    refuse(recipe_.flaws_drawn(),
+           "[fracture] from initial conditions without flaws (icgen body --flaws seeds them)");
     refuse(recipe_.continuity_started_from_sums(),
            "[hydro] density_estimate = \"continuity\" from initial conditions without "
            "densities (the kernel sum that starts it needs the whole body)");

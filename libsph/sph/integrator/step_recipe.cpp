@@ -183,6 +183,15 @@ void StepRecipe::derivatives(Particles& p, long step, double time, PhaseTimer& t
     physics::apply_damping(p, *scene_.damping, active_);
   }
   if (domain_) {
+    // The per-particle criteria follow the owned particles, as the fields do.
+    const auto owned = domain_->owned();
+    for (std::vector<double>* dt : {&stress_dt_, &damage_dt_}) {
+      if (dt->size() != owned.size()) continue;
+      std::size_t k = 0;
+      for (std::size_t i = 0; i < owned.size(); ++i)
+        if (owned[i]) (*dt)[k++] = (*dt)[i];
+      dt->resize(k);
+    }
     domain_->drop_halos(p);
     active_.clear();
   }
@@ -349,13 +358,18 @@ void StepRecipe::density(Particles& p, long step, double time, bool defer_interf
   }
 }
 
+physics::HaloSync StepRecipe::halo_sync(Particles& p) const {
+  return physics::HaloSync{
+      [this](std::span<double> v, std::size_t width) { domain_->refresh_values(v, width); },
+      [this, &p](std::span<const Field> fields) { domain_->refresh_halos(p, fields); },
+      [this](double x) { return domain_->comm().max(x); }};
+}
+
 // The interface estimate's sweeps over ranks, once the halos cover every support: each
 // sweep's densities reach the halos before the next (physics/hydro/density.hpp).
 void StepRecipe::interface_sweeps_over_ranks(Particles& p) {
   if (scene_.hydro->density_estimate != physics::DensityEstimate::interface) return;
-  const parallel::Communicator& comm = domain_->comm();
-  const physics::HaloSync sync{[&](std::span<double> v) { domain_->refresh_values(v); },
-                               [&](double x) { return comm.max(x); }};
+  const physics::HaloSync sync = halo_sync(p);
   physics::DensityStats& s = density_stats_;
   physics::interface_sweeps_over_ranks(p, *scene_.hydro, scene_.run.dimension, sync, s);
   density_floors_.omega += static_cast<long>(s.interface_omega_floored);
@@ -445,9 +459,11 @@ void StepRecipe::configure_strength(const Particles& p) {
 
 void StepRecipe::strength(Particles& p) {
   stress_dt_.resize(p.size(), std::numeric_limits<double>::infinity());
+  const std::optional<physics::HaloSync> sync =
+      domain_ ? std::optional<physics::HaloSync>(halo_sync(p)) : std::nullopt;
   physics::compute_strength(p, search_, *scene_.strength, solids_, *scene_.hydro,
                             scene_.run.dimension, active_, stress_dt_, step_length_,
-                            /*staged_work=*/!scene_.run.time_bins);
+                            /*staged_work=*/!scene_.run.time_bins, sync ? &*sync : nullptr);
 }
 
 void StepRecipe::fracture(Particles& p) {
@@ -466,6 +482,7 @@ void StepRecipe::start_fracture(Particles& p) {
   const bool had_active = p.has(Field::active_flaw_count);
   require(p, physics::fracture_fields);
   if (!had_flaws) {
+    flaws_drawn_ = true;
     const std::size_t drawn = physics::fracture::seed_flaws_by_material(
         p, materials_, scene_.fracture->seed, scene_.path + " [fracture]");
     std::fprintf(stderr,
@@ -533,8 +550,9 @@ std::pair<double, StepLimit> StepRecipe::time_step(const Particles& p, double fa
   take(c.energy, StepLimit::energy);
   take(c.density, StepLimit::density);
   if (self_gravity_) take(self_gravity_->time_step(), StepLimit::gravity);
-  if (scene_.strength) take(smallest(stress_dt_), StepLimit::stress);
-  if (scene_.fracture) take(smallest(damage_dt_), StepLimit::damage);
+  const auto over_ranks = [&](double d) { return domain_ ? domain_->comm().min(d) : d; };
+  if (scene_.strength) take(over_ranks(smallest(stress_dt_)), StepLimit::stress);
+  if (scene_.fracture) take(over_ranks(smallest(damage_dt_)), StepLimit::damage);
   take(scene_.run.dt_max, StepLimit::dt_max);
   if (!std::isfinite(dt)) {
     dt = fallback;

@@ -104,6 +104,9 @@ class StepRecipe {
   /// Whether the continuity density started from kernel sums (the initial conditions had no
   /// usable densities): over ranks the sums of a rank's share would be wrong.
   bool continuity_started_from_sums() const { return continuity_summed_; }
+  /// Whether [fracture] drew the flaws (the initial conditions had none): the draw takes every
+  /// particle of a material, which over ranks no rank holds.
+  bool flaws_drawn() const { return flaws_drawn_; }
   /// Gravity's own split of its time and its interactions, over the run.
   const GravityTotals& gravity_totals() const { return gravity_totals_; }
   /// Bytes of what the recipe keeps between steps besides the particle fields: the step's
@@ -124,6 +127,8 @@ class StepRecipe {
   void sort_and_build_tree(Particles& p, bool keep_previous_acceleration, PhaseTimer& timer);
   void density(Particles& p, long step, double time, bool defer_interface = false);
   void interface_sweeps_over_ranks(Particles& p);
+  /// The Domain's refreshes, for the stages whose passes read their halos' results.
+  physics::HaloSync halo_sync(Particles& p) const;
   void distributed_density(Particles& p, long step, double time, PhaseTimer& timer);
   void build_tree(const Particles& p, PhaseTimer& timer);
   void forces(Particles& p);
@@ -153,6 +158,7 @@ class StepRecipe {
   std::vector<Field> dropped_;
   std::vector<std::uint8_t> active_;  // empty: all active
   bool continuity_summed_ = false;
+  bool flaws_drawn_ = false;
   std::optional<std::int64_t> active_at_;  // the step's active time (time bins), or none
   StepLengths lengths_;                    // the step's lengths (for a density restart)
   physics::SolidMaterials solids_;         // [strength]: the solids among the run's materials

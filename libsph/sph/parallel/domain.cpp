@@ -102,22 +102,22 @@ void Domain::refresh_halos(Particles& p, std::span<const Field> fields) const {
   }
 }
 
-void Domain::refresh_values(std::span<double> values) const {
+void Domain::refresh_values(std::span<double> values, std::size_t width) const {
   if (!comm_.distributed()) return;
   const auto ranks = static_cast<std::size_t>(comm_.size());
+  const std::size_t bytes = width * sizeof(double);
   std::vector<std::vector<std::byte>> send(ranks);
   for (std::size_t r = 0; r < ranks; ++r) {
-    send[r].resize(send_to_[r].size() * sizeof(double));
+    send[r].resize(send_to_[r].size() * bytes);
     for (std::size_t k = 0; k < send_to_[r].size(); ++k)
-      std::memcpy(send[r].data() + k * sizeof(double), &values[send_to_[r][k]], sizeof(double));
+      std::memcpy(send[r].data() + k * bytes, &values[send_to_[r][k] * width], bytes);
   }
   const auto received = comm_.exchange(send);
   for (std::size_t r = 0; r < ranks; ++r) {
-    if (received[r].size() != receive_at_[r].size() * sizeof(double))
+    if (received[r].size() != receive_at_[r].size() * bytes)
       throw std::runtime_error("refresh_values: a message of the wrong length");
     for (std::size_t k = 0; k < receive_at_[r].size(); ++k)
-      std::memcpy(&values[receive_at_[r][k]], received[r].data() + k * sizeof(double),
-                  sizeof(double));
+      std::memcpy(&values[receive_at_[r][k] * width], received[r].data() + k * bytes, bytes);
   }
 }
 
@@ -143,6 +143,7 @@ void Domain::reduce_min_to_owners(std::span<std::int8_t> values) const {
 void Domain::drop_halos(Particles& p) {
   if (halo_count_ == 0) return;
   p.select(owned_);
+  p.compact_pools();  // the halos' flaws go with them (select keeps a pool whole)
   std::vector<std::uint64_t> kept;
   kept.reserve(p.size());
   for (std::size_t i = 0; i < keys_.size(); ++i)

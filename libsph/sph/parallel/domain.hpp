@@ -37,9 +37,9 @@ class Domain {
   void exchange_halos(Particles& p, std::span<const double> support);
   /// Send this rank's current `fields` of the particles others hold as halos. Collective.
   void refresh_halos(Particles& p, std::span<const Field> fields) const;
-  /// The same for one array of values beside the particles held (owners' entries to the
-  /// halos' places). Collective.
-  void refresh_values(std::span<double> values) const;
+  /// The same for an array of values beside the particles held, `width` per particle
+  /// (owners' entries to the halos' places). Collective.
+  void refresh_values(std::span<double> values, std::size_t width = 1) const;
   /// The other way: each halo's entry goes back to its owner, which keeps the smallest of its
   /// own and every halo copy's (an exact minimum). Collective.
   void reduce_min_to_owners(std::span<std::int8_t> values) const;

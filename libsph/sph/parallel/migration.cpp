@@ -226,6 +226,7 @@ void migrate(Particles& p, std::vector<std::uint64_t>& keys, const Domains& doma
   std::vector<std::uint64_t> arrived_keys;
   deliver(p, keys, leaving, arrived, arrived_keys, comm);
   p.select(stay);
+  p.compact_pools();  // the leaving particles' flaws go with them
   std::vector<std::uint64_t> kept;
   kept.reserve(p.size() + arrived_keys.size());
   for (std::size_t i = 0; i < stay.size(); ++i)

@@ -354,7 +354,7 @@ void interface_sweeps(std::span<double> rho, std::span<double> omega, std::span<
     if (std::isfinite(w) && w > 0.5 * rho[i] && w < 2.0 * rho[i]) old_rho[i] = w;
     pairs += ref.b->segments[ref.s].count;
   }
-  if (sync) sync->refresh(old_rho);
+  if (sync) sync->refresh(old_rho, 1);
   inv.resize(old_rho.size());
   for (std::size_t i = 0; i < inv.size(); ++i) inv[i] = 1.0 / old_rho[i];
   // Parallel only where a sweep is worth a fork (tens of microseconds).
@@ -384,7 +384,7 @@ void interface_sweeps(std::span<double> rho, std::span<double> omega, std::span<
       inv[i] = 1.0 / next[t];
     }
     if (sync) {
-      sync->refresh(old_rho);
+      sync->refresh(old_rho, 1);
       for (std::size_t i = 0; i < inv.size(); ++i) inv[i] = 1.0 / old_rho[i];
       change = sync->max(change);
     }

@@ -7,10 +7,10 @@
 // and the velocity divergence and curl that the Balsara switch needs.
 #include <cstddef>
 #include <cstdint>
-#include <functional>
 #include <span>
 
 #include "sph/core/particles.hpp"
+#include "sph/physics/halo_sync.hpp"
 #include "sph/scene/scene.hpp"
 #include "sph/tree/neighbour_search.hpp"
 
@@ -57,18 +57,10 @@ DensityStats compute_density(Particles& p, tree::NeighbourSearch& search,
                              std::span<const double> step_length = {},
                              bool defer_interface = false);
 
-/// What the interface sweeps need over MPI ranks: each sweep reads its foreign neighbours'
-/// densities of the previous sweep, halos among them. `refresh` brings the owners' values of
-/// an array beside the particles held to the halos' entries; `max` is the largest of a value
-/// over the ranks. Both collective.
-struct HaloSync {
-  std::function<void(std::span<double>)> refresh;
-  std::function<double(double)> max;
-};
-
 /// The interface estimate's sweeps of the last compute_density(..., defer_interface = true)
-/// on this thread, over ranks: the halos' densities refreshed before the first sweep and after
-/// each, the sweeps stopped when the largest change over every rank is below the tolerance;
+/// on this thread, over ranks (each sweep reads its foreign neighbours' densities of the
+/// previous sweep, halos among them): the halos' densities refreshed before the first sweep and
+/// after each, the sweeps stopped when the largest change over every rank is below the tolerance;
 /// the owned particles' densities and Omega equal a one-process solve's bit for bit. Adds to
 /// `stats`' interface counts. Collective.
 void interface_sweeps_over_ranks(Particles& p, const scene::HydroConfig& config, int dimension,

@@ -82,7 +82,7 @@ template <class K>
 StrengthStats run(Particles& p, tree::NeighbourSearch& search, const StrengthConfig& cfg,
                   const SolidMaterials& solids, const HydroConfig& hydro,
                   std::span<const std::uint8_t> active, std::span<double> stress_dt,
-                  std::span<const double> step_length, bool staged_work) {
+                  std::span<const double> step_length, bool staged_work, const HaloSync* sync) {
   const std::size_t n = p.size();
   const Particles& cp = p;
   const auto x = cp.vec(Field::position);
@@ -153,11 +153,14 @@ StrengthStats run(Particles& p, tree::NeighbourSearch& search, const StrengthCon
       if (solid[i]) return true;
     return false;
   };
-  const bool any_active_solid = [&] {
+  bool any_active_solid = [&] {
     for (std::size_t i = 0; i < n; ++i)
       if (solid[i] && (active.empty() || active[i])) return true;
     return false;
   }();
+  // Over ranks, the run's: a rank whose own solids all wait still makes their C for the
+  // others' halos.
+  if (sync) any_active_solid = sync->max(any_active_solid ? 1.0 : 0.0) > 0;
 
   // Pass 1: every solid's kernel-gradient correction C_i = M_i^-T (pair_terms.hpp), from its
   // solid neighbours within H_i; the pass below needs its neighbours' C_j too, so it is made
@@ -350,6 +353,15 @@ StrengthStats run(Particles& p, tree::NeighbourSearch& search, const StrengthCon
       u_half[i] += work;
     }
   }
+  // Over ranks the halos' C, gain and staged S are their owners' (the pass below reads them
+  // of every neighbour).
+  if (sync) {
+    static_assert(sizeof(Eigen::Matrix3d) == 9 * sizeof(double));
+    sync->refresh(std::span<double>(C.data()->data(), 9 * n), 9);
+    sync->refresh(gain, 1);
+    const Field stress[] = {Field::deviatoric_stress};
+    sync->refresh_fields(stress);
+  }
   // Each active solid's stress-change criterion, dt <= stress_change (|S| + Y)/|dS/dt|.
   if (!stress_dt.empty()) {
 #pragma omp parallel for schedule(static)
@@ -442,6 +454,7 @@ StrengthStats run(Particles& p, tree::NeighbourSearch& search, const StrengthCon
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i)
       if (solid[i]) R[i] = artificial_stress(smooth[i], rho[i], cfg.artificial_stress);
+    if (sync) sync->refresh(std::span<double>(R.data()->data(), 9 * n), 9);
   }
 
   // Pass 2: the stress force, its work and the velocity gradient with the corrected kernel
@@ -552,7 +565,8 @@ StrengthStats compute_strength(Particles& p, tree::NeighbourSearch& search,
                                const HydroConfig& hydro, int dimension,
                                std::span<const std::uint8_t> active,
                                std::span<double> stress_time_step,
-                               std::span<const double> step_length, bool staged_work) {
+                               std::span<const double> step_length, bool staged_work,
+                               const HaloSync* sync) {
   p.require(Field::deviatoric_stress);
   p.require(Field::deviatoric_stress_rate);
   if (!step_length.empty()) {
@@ -561,7 +575,7 @@ StrengthStats compute_strength(Particles& p, tree::NeighbourSearch& search,
   }
   return kernels::with_kernel(hydro.kernel, dimension, [&](auto kernel) {
     return run<decltype(kernel)>(p, search, config, solids, hydro, active, stress_time_step,
-                                 step_length, staged_work);
+                                 step_length, staged_work, sync);
   });
 }
 

@@ -21,6 +21,7 @@
 #include <span>
 
 #include "sph/core/particles.hpp"
+#include "sph/physics/halo_sync.hpp"
 #include "sph/physics/hydro/config.hpp"
 #include "sph/physics/strength/config.hpp"
 #include "sph/physics/strength/solid_materials.hpp"
@@ -50,12 +51,16 @@ struct StrengthStats {
 /// internal_energy_rate instead, with the current velocities: with neighbours in shorter
 /// bins, whose half-step velocities changed within the step, the staged work took the
 /// 0.5 m plate's energy error from 4.6e-3 to 4e-2 over 4 periods.
+/// Over MPI ranks (`sync`; `active` marks the owned particles): the halos' correction
+/// matrices, gains, staged S and artificial stress come from their owners between the
+/// passes, so that the owned particles' results are a one-process run's bit for bit.
 StrengthStats compute_strength(Particles& p, tree::NeighbourSearch& search,
                                const StrengthConfig& config, const SolidMaterials& solids,
                                const HydroConfig& hydro, int dimension,
                                std::span<const std::uint8_t> active,
                                std::span<double> stress_time_step,
-                               std::span<const double> step_length = {}, bool staged_work = true);
+                               std::span<const double> step_length = {}, bool staged_work = true,
+                               const HaloSync* sync = nullptr);
 
 /// The particle's yield strength (Pa): von Mises Y0 or Collins et al. (2004) at pressure P,
 /// softened towards the melt energy; damage D in [0, 1].
