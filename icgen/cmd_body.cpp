@@ -23,6 +23,7 @@
 #include "sph/icgen/spin_profile.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/kernels/kernel_type.hpp"
+#include "sph/parallel/communicator.hpp"
 #include "sph/physics/fracture/seeding.hpp"
 
 namespace {
@@ -108,6 +109,9 @@ sph::app::Subcommand body_command("icgen", [](CLI::App& parent) {
       a->relax_options.progress = !a->quiet;
       a->relax_options.spin = spin ? &*spin : nullptr;
       relaxed = sph::icgen::relax_body(snap.particles, p, layout, a->relax_options);
+      // Over MPI ranks every rank placed the same body and settled its share; rank 0 holds
+      // the settled body and writes it.
+      if (!sph::parallel::Communicator::world().root()) return;
     }
     std::size_t flaws = 0;
     if (a->flaws)

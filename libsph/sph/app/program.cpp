@@ -113,6 +113,14 @@ void prefer_passive_waiting(char** argv) {
 }  // namespace
 
 namespace {
+// `icgen body ... --relax ...`: the one icgen command that runs a scene, so over ranks too.
+bool relaxes_a_body(const std::string& program, int argc, char** argv) {
+  if (program != "icgen" || argc < 2 || std::string(argv[1]) != "body") return false;
+  for (int i = 2; i < argc; ++i)
+    if (std::string(argv[i]) == "--relax") return true;
+  return false;
+}
+
 int run_program(CLI::App& app, int argc, char** argv, const std::function<void()>& work) {
   const std::string program = app.get_name();
   // HDF5 would print its own error stack on every failed call; our errors say it in one line.
@@ -127,20 +135,22 @@ int run_program(CLI::App& app, int argc, char** argv, const std::function<void()
       const std::string why = thread_count_error(first);
       if (!why.empty()) throw UsageError("OMP_NUM_THREADS " + why);
     }
-    // Over several MPI ranks only sphrun runs (the others would race on their outputs), and
-    // only in a build with MPI. Rank 0 speaks for all: the errors the ranks meet are agreed
-    // before they are thrown (parallel::Communicator::first_message), so the others are
-    // silenced rather than repeating each line.
+    // Over several MPI ranks only sphrun and `icgen body --relax` run (the others would race
+    // on their outputs), and only in a build with MPI. Rank 0 speaks for all: the errors the ranks
+    // meet are agreed before they are thrown (parallel::Communicator::first_message), so the others
+    // are silenced rather than repeating each line.
     if (const int ranks = parallel::launched_size(); ranks > 1) {
       if (parallel::launched_rank() != 0) {
         if (!parallel::built_with_mpi()) return exit_ok;  // unconnected: rank 0 says it
         if (std::freopen("/dev/null", "w", stderr) == nullptr) return exit_failure;
       }
-      if (!parallel::built_with_mpi() || program != "sphrun")
+      if (!parallel::built_with_mpi() ||
+          !(program == "sphrun" || relaxes_a_body(program, argc, argv)))
         throw InputError("mpirun", "started as " + std::to_string(ranks) + " MPI ranks: " +
                                        (parallel::built_with_mpi()
                                             ? program + " runs as one process (only sphrun "
-                                                        "runs over several)"
+                                                        "and icgen body --relax run over "
+                                                        "several)"
                                             : std::string("this build has no MPI")) +
                                        "; start one process");
     }

@@ -19,6 +19,7 @@
 #include "sph/integrator/simulation.hpp"
 #include "sph/io/snapshot.hpp"
 #include "sph/kernels/kernel_type.hpp"
+#include "sph/parallel/communicator.hpp"
 #include "sph/physics/hydro/density.hpp"
 #include "sph/scene/scene.hpp"
 #include "sph/tree/neighbour_search.hpp"
@@ -256,6 +257,8 @@ RelaxReport relax_body(Particles& body, const Profile& profile, const BodyLayout
                        last = s;
                      });
   rep.particle_steps = static_cast<double>(rep.steps) * static_cast<double>(body.size());
+  // Over MPI ranks the settled body reached rank 0 only, which reports and writes it.
+  if (!parallel::Communicator::world().root()) return rep;
   if (outputs == 0) throw NumericalError("icgen body --relax: the settling run gave no snapshot");
   rep.rms_speed = rms_speed(last.particles, omega);
   rep.sound_speed = mean_sound_speed(last.particles);

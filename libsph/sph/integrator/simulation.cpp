@@ -691,17 +691,27 @@ class Simulation {
     if (scene_.self_gravity && !scene_.self_gravity->write_potential)
       excluded.push_back(Field::potential);
     const std::string target = snapshot_path(snapshot_index_++);
+    if (comm_.distributed()) {
+      // Rank 0 writes the ranks' particles in rank order: the global (key, ID) order, the
+      // serial run's (collective HDF5 writes come later); a run in memory hands them to its
+      // caller there (the other ranks' callers get nothing).
+      Particles all = parallel::gather_to_root(p_, comm_);
+      if (comm_.root() && options_.on_output) {
+        frame.particles = io::written_fields(all, excluded);
+        options_.on_output(frame);
+        frame.particles = Particles{};
+      }
+      if (comm_.root() && !in_memory())
+        write_particles(target, std::move(frame), all, {}, excluded);
+      ++snapshots_written_;
+      return target;
+    }
     if (options_.on_output) {
       frame.particles = io::written_fields(p_, excluded);
       options_.on_output(frame);
       frame.particles = Particles{};
     }
-    if (comm_.distributed()) {
-      // Rank 0 writes the ranks' particles in rank order: the global (key, ID) order, the
-      // serial run's (collective HDF5 writes come later).
-      Particles all = parallel::gather_to_root(p_, comm_);
-      if (comm_.root()) write_particles(target, std::move(frame), all, {}, excluded);
-    } else if (!in_memory()) {
+    if (!in_memory()) {
       write_particles(target, std::move(frame), p_, {}, excluded);
     }
     ++snapshots_written_;
@@ -782,7 +792,6 @@ class Simulation {
     refuse(recipe_.continuity_started_from_sums(),
            "[hydro] density_estimate = \"continuity\" from initial conditions without "
            "densities (the kernel sum that starts it needs the whole body)");
-    refuse(in_memory(), "runs in memory (icgen --relax)");
     if (!missing.empty())
       throw InputError(scene_.path, "runs over " + std::to_string(comm_.size()) +
                                         " MPI ranks do not support " + missing +

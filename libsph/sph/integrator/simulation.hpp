@@ -26,7 +26,8 @@ struct RunOptions {
   std::string resume_dir;  ///< resume from resume_dir/checkpoint.h5
   std::string program = "sphrun";
   /// Called with each snapshot as its file holds it (the written fields), at every output
-  /// time: a run in memory reads its results here (icgen body --relax, tests).
+  /// time: a run in memory reads its results here (icgen body --relax, tests). Over MPI
+  /// ranks it is called on rank 0 only, with every rank's particles.
   std::function<void(const io::Snapshot&)> on_output;
   /// false: in memory, no file at all (no folder, snapshots, diagnostics.tsv, checkpoints).
   bool write_files = true;

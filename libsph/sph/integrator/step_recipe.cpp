@@ -180,7 +180,9 @@ void StepRecipe::derivatives(Particles& p, long step, double time, PhaseTimer& t
   }
   if (scene_.damping) {
     auto t = timer.time(Phase::integrate);
-    physics::apply_damping(p, *scene_.damping, active_);
+    physics::apply_damping(p, *scene_.damping, active_,
+                           domain_ ? domain_->owned() : std::span<const std::uint8_t>{},
+                           domain_ ? domain_->comm() : parallel::Communicator{});
   }
   if (domain_) {
     // The per-particle criteria follow the owned particles, as the fields do.

@@ -1,12 +1,16 @@
 #include "sph/physics/damping/damping.hpp"
 
 #include <algorithm>
+#include <array>
 #include <utility>
+
+#include "sph/parallel/exact_sum.hpp"
 
 namespace sph::physics {
 
 void apply_damping(Particles& p, const scene::DampingConfig& config,
-                   std::span<const std::uint8_t> active) {
+                   std::span<const std::uint8_t> active, std::span<const std::uint8_t> counted,
+                   const parallel::Communicator& comm) {
   const double k = 1.0 / config.timescale, omega = config.angular_velocity;
   auto a = p.vec(Field::acceleration);
   const auto v = std::as_const(p).vec(Field::velocity);
@@ -25,20 +29,24 @@ void apply_damping(Particles& p, const scene::DampingConfig& config,
     // mass's velocity: v_rot = V + Omega z x (r - c). Damping towards a rotation about a fixed
     // point instead makes the centre of mass spiral out: with zeta = c_x + i c_y,
     // zeta'' = -(zeta' - i Omega zeta) / tau has a root of positive real part. This target
-    // conserves linear momentum exactly. The sums run in index order on one thread, so they do
-    // not depend on the thread count.
+    // conserves linear momentum exactly. The sums are exact (parallel/exact_sum.hpp) over the
+    // particles `counted` marks, summed over the ranks: they depend on neither the thread nor
+    // the rank count.
     const auto m = p.real(Field::mass);
-    double M = 0, c[2] = {0, 0}, V[3] = {0, 0, 0};
+    std::array<parallel::ExactSum, 6> sums;  // M, M c_x, M c_y, M V_x, M V_y, M V_z
     for (std::size_t i = 0; i < n; ++i) {
-      M += m[i];
-      c[0] += m[i] * x.x[i];
-      c[1] += m[i] * x.y[i];
-      V[0] += m[i] * v.x[i];
-      V[1] += m[i] * v.y[i];
-      V[2] += m[i] * v.z[i];
+      if (!counted.empty() && !counted[i]) continue;
+      sums[0].add(m[i]);
+      sums[1].add(m[i] * x.x[i]);
+      sums[2].add(m[i] * x.y[i]);
+      sums[3].add(m[i] * v.x[i]);
+      sums[4].add(m[i] * v.y[i]);
+      sums[5].add(m[i] * v.z[i]);
     }
-    for (double& ck : c) ck /= M;
-    for (double& Vk : V) Vk /= M;
+    for (parallel::ExactSum& s : sums) comm.sum(s);
+    const double M = sums[0].value();
+    const double c[2] = {sums[1].value() / M, sums[2].value() / M};
+    const double V[3] = {sums[3].value() / M, sums[4].value() / M, sums[5].value() / M};
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       if (!active.empty() && !active[i]) continue;
