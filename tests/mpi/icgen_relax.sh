@@ -6,13 +6,7 @@
 # commands are refused in one line.
 set -euo pipefail
 : "${ICGEN:?}" "${MPIEXEC:?}"
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-export OMP_NUM_THREADS=1
-launch() { local n=$1; shift; "$MPIEXEC" --oversubscribe --bind-to none -np "$n" "$@"; }
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/mpi_script.sh"
 
 body=(body --mass 0.107 --mass-unit earth --layer iron:0.3 --layer granite --particles 2000
   --relax --relax-time 2 --quiet)

@@ -9,13 +9,7 @@
 # not yet run over them, with one line.
 set -euo pipefail
 : "${ICGEN:?}" "${SPHRUN:?}" "${MPIEXEC:?}" "${SRC_DIR:?}"
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-export OMP_NUM_THREADS=1
-launch() { local n=$1; shift; "$MPIEXEC" --oversubscribe --bind-to none -np "$n" "$@"; }
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/mpi_script.sh"
 
 same_datasets() {  # same_datasets SNAPSHOT SNAPSHOT LABEL: every particle dataset equal
   "${PYTHON:-/usr/bin/python3}" - "$1" "$2" "$3" <<'PY' || fail "$3: datasets differ"
