@@ -268,16 +268,15 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
   if (lay.previous) own.insert(own.end(), {prev.x, prev.y, prev.z});
   Assembly as(t, lay, own);
   const std::size_t ncol = lay.columns();
+  // An owner answers from its own particles' columns (a leaf has one owner).
   auto serve_columns = [&](std::uint32_t k, std::vector<double>& out) {
-    const std::uint32_t at = as.local_first(k), count = t.nodes[k].count();
-    for (std::size_t c = 0; c < ncol; ++c) {
-      const auto col = as.column(c);
-      out.insert(out.end(), col.begin() + at, col.begin() + at + count);
-    }
+    const std::size_t at = t.nodes[k].first - lo, count = t.nodes[k].count();
+    for (std::size_t c = 0; c < ncol; ++c)
+      out.insert(out.end(), own[c].begin() + static_cast<std::ptrdiff_t>(at),
+                 own[c].begin() + static_cast<std::ptrdiff_t>(at + count));
   };
   auto import_columns =
       taker(t, ncol, [&](std::uint32_t k, std::vector<double> v) { as.import(k, std::move(v)); });
-  as.assemble();  // this rank's leaves: the owners' answers read from here
 
   // The serial groups that hold a particle of this rank, and round 1: the other ranks' part
   // of those that straddle a domain boundary.
@@ -287,9 +286,12 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
   std::vector<std::uint32_t> wanted;
   for (const tree::Node& g : mine) {
     if (g.first >= lo && g.last <= hi) continue;
-    for (const std::uint32_t k : t.leaves)  // few groups straddle: at most two per rank
-      if (t.nodes[k].first >= g.first && t.nodes[k].first < g.last && !as.owned(k))
-        wanted.push_back(k);
+    // The group's leaves (leaves are in particle order).
+    auto k = std::lower_bound(
+        t.leaves.begin(), t.leaves.end(), g.first,
+        [&](std::uint32_t leaf, std::uint32_t first) { return t.nodes[leaf].first < first; });
+    for (; k != t.leaves.end() && t.nodes[*k].first < g.last; ++k)
+      if (!as.owned(*k)) wanted.push_back(*k);
   }
   fetch(t, offsets, wanted, comm, serve_columns, import_columns);
   as.assemble();
