@@ -784,7 +784,7 @@ class Simulation {
     auto refuse = [&](bool unsupported, const char* what) {
       if (unsupported) missing += (missing.empty() ? "" : ", ") + std::string(what);
     };
-    refuse(!scene_.hydro, "scenes without [hydro]");
+    refuse(!scene_.hydro && !scene_.self_gravity, "scenes without [hydro] or [self_gravity]");
     refuse(scene_.self_gravity && scene_.self_gravity->solver.mode != gravity::GravityMode::tree,
            "[self_gravity] mode other than \"tree\"");
     refuse(recipe_.flaws_drawn(),

@@ -277,6 +277,8 @@ void StepRecipe::sort_and_build_tree(Particles& p, bool keep_previous_accelerati
 }
 
 std::vector<double> StepRecipe::support_radii(const Particles& p) const {
+  // Without [hydro] no pair loop reads neighbours: gravity fetches what its walks open.
+  if (!scene_.hydro) return std::vector<double>(p.size(), 0.0);
   const double gamma = kernels::kernel_gamma(scene_.hydro->kernel, scene_.run.dimension);
   const auto h = p.real(Field::smoothing_length);
   std::vector<double> support(h.size());
