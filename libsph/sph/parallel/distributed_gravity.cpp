@@ -223,11 +223,13 @@ std::vector<tree::Node> clusters(std::span<const tree::Node> groups, std::uint32
   return out;
 }
 
-// Groups' particles per cluster of the dry walk, in units of the group size. Measured on the
-// giant-impact sample's scene, a 2 x 50 000 two-body impact on 2 ranks, per step on rank 0:
-// the dry walk of every group 52-74 ms (a quarter of the walk's time), of clusters of 8
-// groups 22-35 ms, of 32 groups 13-15 ms; the leaves fetched 510-589, 516-592, 516-592.
-constexpr std::uint32_t cluster_size = 32;
+// Groups' particles per cluster of the dry walk, in units of the group size. Measured on 2
+// ranks, per gravity call on rank 0: on the giant-impact sample's scene at 2 x 50 000 the dry
+// walk of every group took 52-74 ms (a quarter of the walk's time), of clusters of 8 groups
+// 22-35 ms, of 32 groups 13-15 ms, of 128 groups 7-14 ms, with 510-589, 516-592, 516-592 and
+// 516-593 leaves fetched; at contact in the 1e6 giant impact 32 groups took 257-276 ms and
+// 128 groups 174-180 ms, fetching 3262-3414 leaves either way.
+constexpr std::uint32_t cluster_size = 128;
 
 }  // namespace
 
