@@ -60,6 +60,7 @@ struct Case {
 };
 
 struct Outcome {
+  explicit Outcome(std::size_t n) : ax(n), ay(n), az(n), phi(n) {}
   std::vector<double> ax, ay, az, phi;
   gravity::GravityResult result;
 };
@@ -89,11 +90,7 @@ Outcome serial(const Particles& all, const BoundingBox& box, const Case& c) {
   tree::Octree t;
   t.build(std::as_const(ref).vec(Field::position), keys, {}, 1.0, c.config.leaf_size);
   const std::size_t n = ref.size();
-  Outcome o{std::vector<double>(n),
-            std::vector<double>(n),
-            std::vector<double>(n),
-            std::vector<double>(n),
-            {}};
+  Outcome o(n);
   const std::vector<std::uint8_t> active = active_mask(ref, c.active_every);
   o.result = gravity::compute_gravity(
       std::as_const(ref).vec(Field::position), std::as_const(ref).real(Field::mass),
@@ -107,11 +104,7 @@ Outcome serial(const Particles& all, const BoundingBox& box, const Case& c) {
 Outcome distributed(const test::Decomposed& d, const Case& c) {
   const Particles& p = d.particles;
   const std::size_t n = p.size();
-  Outcome o{std::vector<double>(n),
-            std::vector<double>(n),
-            std::vector<double>(n),
-            std::vector<double>(n),
-            {}};
+  Outcome o(n);
   const std::vector<std::uint8_t> active = active_mask(p, c.active_every);
   o.result =
       distributed_gravity(d.keys, p.vec(Field::position), p.real(Field::mass),

@@ -240,13 +240,15 @@ void StepRecipe::set_step_lengths(const Particles& p, const StepLengths& lengths
 void StepRecipe::sort_and_build_tree(Particles& p, bool keep_previous_acceleration,
                                      PhaseTimer& timer) {
   // The relative opening criterion needs last step's total acceleration: it is still in the
-  // acceleration field here; keep a copy that follows the Morton sort.
-  if (keep_previous_acceleration) {
+  // acceleration field here; keep a copy that follows the sort (over ranks, taken after the
+  // migration, which carries the field with its particles).
+  auto keep_acceleration = [&] {
     const auto a = std::as_const(p).vec(Field::acceleration);
     prev_x_.assign(a.x.begin(), a.x.end());
     prev_y_.assign(a.y.begin(), a.y.end());
     prev_z_.assign(a.z.begin(), a.z.end());
-  }
+  };
+  if (keep_previous_acceleration && !domain_) keep_acceleration();
   const bool tree_gravity =  // the tree and the fmm walk the step's tree
       self_gravity_ && self_gravity_->solver().mode != gravity::GravityMode::direct;
   if (domain_) {
@@ -255,12 +257,7 @@ void StepRecipe::sort_and_build_tree(Particles& p, bool keep_previous_accelerati
     auto t = timer.time(Phase::sort);
     domain_->decompose(p);
     domain_->exchange_halos(p, support_radii(p));
-    if (keep_previous_acceleration) {  // the copy above was in the order before migration
-      const auto a = std::as_const(p).vec(Field::acceleration);
-      prev_x_.assign(a.x.begin(), a.x.end());
-      prev_y_.assign(a.y.begin(), a.y.end());
-      prev_z_.assign(a.z.begin(), a.z.end());
-    }
+    if (keep_previous_acceleration) keep_acceleration();
   } else if (!scene_.hydro && !tree_gravity) {
     return;
   } else {

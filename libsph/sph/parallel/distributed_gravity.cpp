@@ -134,11 +134,12 @@ std::vector<tree::Node> renumbered(std::vector<tree::Node> groups, F&& map) {
 }
 
 // One fetch round: `wanted` (leaf node indices, ascending) from their owners, each answered by
-// `serve(leaf, out)` on the owner (it appends the leaf's values), handed to `take(leaf, values)`.
+// `serve(leaf, out)` on the owner (it appends `per_particle` values for each of the leaf's
+// particles), handed to `take(leaf, values)`.
 template <class Serve, class Take>
 void fetch(const GlobalOctree& t, std::span<const std::int64_t> offsets,
-           const std::vector<std::uint32_t>& wanted, const Communicator& comm, Serve&& serve,
-           Take&& take) {
+           const std::vector<std::uint32_t>& wanted, std::size_t per_particle,
+           const Communicator& comm, Serve&& serve, Take&& take) {
   const auto P = static_cast<std::size_t>(comm.size());
   std::vector<std::vector<std::uint32_t>> asked(P);
   for (const std::uint32_t k : wanted) {
@@ -172,32 +173,17 @@ void fetch(const GlobalOctree& t, std::span<const std::int64_t> offsets,
   for (std::size_t r = 0; r < P; ++r) {
     std::size_t at = 0;
     for (const std::uint32_t k : asked[r]) {
-      const std::size_t bytes = answers[r].size();
-      std::vector<double> v;
-      // Each leaf's answer holds a whole number of values per particle; the serve sets it.
-      const std::size_t n = take.size_of(k);
-      if (at + n * sizeof(double) > bytes)
+      const std::size_t n = per_particle * t.nodes[k].count();
+      if (at + n * sizeof(double) > answers[r].size())
         throw std::runtime_error("distributed gravity: a cut answer");
-      v.resize(n);
+      std::vector<double> v(n);
       if (n > 0) std::memcpy(v.data(), answers[r].data() + at, n * sizeof(double));
       at += n * sizeof(double);
       take(k, std::move(v));
     }
+    if (at != answers[r].size())
+      throw std::runtime_error("distributed gravity: an answer longer than asked for");
   }
-}
-
-// What a fetch hands over: values of `per_particle` columns for each leaf.
-template <class F>
-struct Taker {
-  const GlobalOctree& t;
-  std::size_t per_particle;
-  F f;
-  std::size_t size_of(std::uint32_t k) const { return per_particle * t.nodes[k].count(); }
-  void operator()(std::uint32_t k, std::vector<double> v) { f(k, std::move(v)); }
-};
-template <class F>
-Taker<F> taker(const GlobalOctree& t, std::size_t per_particle, F f) {
-  return Taker<F>{t, per_particle, std::move(f)};
 }
 
 // Consecutive sink groups merged into boxes of up to `most` particles, for the dry walk that
@@ -277,8 +263,7 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
       out.insert(out.end(), own[c].begin() + static_cast<std::ptrdiff_t>(at),
                  own[c].begin() + static_cast<std::ptrdiff_t>(at + count));
   };
-  auto import_columns =
-      taker(t, ncol, [&](std::uint32_t k, std::vector<double> v) { as.import(k, std::move(v)); });
+  auto import_columns = [&](std::uint32_t k, std::vector<double> v) { as.import(k, std::move(v)); };
 
   // The serial groups that hold a particle of this rank, and round 1: the other ranks' part
   // of those that straddle a domain boundary.
@@ -295,7 +280,7 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
     for (; k != t.leaves.end() && t.nodes[*k].first < g.last; ++k)
       if (!as.owned(*k)) wanted.push_back(*k);
   }
-  fetch(t, offsets, wanted, comm, serve_columns, import_columns);
+  fetch(t, offsets, wanted, ncol, comm, serve_columns, import_columns);
   as.assemble();
 
   // The sink groups as the serial run splits them, those with a particle of this rank, and
@@ -327,7 +312,7 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
   std::set_union(opened.begin(), opened.end(), near.begin(), near.end(),
                  std::back_inserter(wanted));
   std::erase_if(wanted, [&](std::uint32_t k) { return as.held(k); });
-  fetch(t, offsets, wanted, comm, serve_columns, import_columns);
+  fetch(t, offsets, wanted, ncol, comm, serve_columns, import_columns);
   as.assemble();
 
   gravity::TreeWalk w(as.position(), as.column(3), as.h(), cfg, as.previous(), as.grad_h(grad_h));
@@ -343,14 +328,14 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
       if (!as.owned(k)) wanted.push_back(k);
     const std::span<double> zo = w.zeta_over_omega();
     fetch(
-        t, offsets, wanted, comm,
+        t, offsets, wanted, 1, comm,
         [&](std::uint32_t k, std::vector<double>& out) {
           const std::uint32_t at = as.local_first(k);
           out.insert(out.end(), zo.begin() + at, zo.begin() + at + t.nodes[k].count());
         },
-        taker(t, 1, [&](std::uint32_t k, std::vector<double> v) {
+        [&](std::uint32_t k, std::vector<double> v) {
           std::copy(v.begin(), v.end(), zo.begin() + as.local_first(k));
-        }));
+        });
     res.seconds_grad_h += now() - t0;
   }
 
