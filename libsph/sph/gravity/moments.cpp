@@ -35,29 +35,32 @@ void leaf_moments(const tree::Node& nd, std::size_t k, ConstVec3Span x,
 }
 
 void internal_moments(std::span<const tree::Node> nodes, Moments& mo) {
-  for (std::size_t k = nodes.size(); k-- > 0;) {
-    const tree::Node& nd = nodes[k];
-    if (nd.leaf()) continue;
-    double M = 0, sx = 0, sy = 0, sz = 0;
-    for (std::uint32_t c = nd.child; c < nd.child + nd.nchild; ++c) {
-      M += mo.m[c];
-      sx += mo.m[c] * mo.cx[c];
-      sy += mo.m[c] * mo.cy[c];
-      sz += mo.m[c] * mo.cz[c];
-    }
-    mo.m[k] = M;
-    mo.cx[k] = M > 0 ? sx / M : 0.5 * (nd.lo[0] + nd.hi[0]);
-    mo.cy[k] = M > 0 ? sy / M : 0.5 * (nd.lo[1] + nd.hi[1]);
-    mo.cz[k] = M > 0 ? sz / M : 0.5 * (nd.lo[2] + nd.hi[2]);
-    for (std::uint32_t c = nd.child; c < nd.child + nd.nchild; ++c) {
-      mo.qxx[k] += mo.qxx[c];
-      mo.qxy[k] += mo.qxy[c];
-      mo.qxz[k] += mo.qxz[c];
-      mo.qyy[k] += mo.qyy[c];
-      mo.qyz[k] += mo.qyz[c];
-      mo.qzz[k] += mo.qzz[c];
-      add_point(mo, k, mo.m[c], mo.cx[c] - mo.cx[k], mo.cy[c] - mo.cy[k], mo.cz[c] - mo.cz[k]);
-    }
+  for (std::size_t k = nodes.size(); k-- > 0;)
+    if (!nodes[k].leaf()) internal_moment(nodes, k, mo);
+}
+
+void internal_moment(std::span<const tree::Node> nodes, std::size_t k, Moments& mo) {
+  const tree::Node& nd = nodes[k];
+  double M = 0, sx = 0, sy = 0, sz = 0;
+  for (std::uint32_t c = nd.child; c < nd.child + nd.nchild; ++c) {
+    M += mo.m[c];
+    sx += mo.m[c] * mo.cx[c];
+    sy += mo.m[c] * mo.cy[c];
+    sz += mo.m[c] * mo.cz[c];
+  }
+  mo.m[k] = M;
+  mo.cx[k] = M > 0 ? sx / M : 0.5 * (nd.lo[0] + nd.hi[0]);
+  mo.cy[k] = M > 0 ? sy / M : 0.5 * (nd.lo[1] + nd.hi[1]);
+  mo.cz[k] = M > 0 ? sz / M : 0.5 * (nd.lo[2] + nd.hi[2]);
+  mo.qxx[k] = mo.qxy[k] = mo.qxz[k] = mo.qyy[k] = mo.qyz[k] = mo.qzz[k] = 0;
+  for (std::uint32_t c = nd.child; c < nd.child + nd.nchild; ++c) {
+    mo.qxx[k] += mo.qxx[c];
+    mo.qxy[k] += mo.qxy[c];
+    mo.qxz[k] += mo.qxz[c];
+    mo.qyy[k] += mo.qyy[c];
+    mo.qyz[k] += mo.qyz[c];
+    mo.qzz[k] += mo.qzz[c];
+    add_point(mo, k, mo.m[c], mo.cx[c] - mo.cx[k], mo.cy[c] - mo.cy[k], mo.cz[c] - mo.cz[k]);
   }
 }
 

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "sph/core/error.hpp"
@@ -170,15 +172,26 @@ struct Opening {
       size[k] = std::max({nodes[k].hi[0] - nodes[k].lo[0], nodes[k].hi[1] - nodes[k].lo[1],
                           nodes[k].hi[2] - nodes[k].lo[2]});
   }
-  template <class M, class F, class N>
-  void walk(const tree::Node& grp, std::vector<std::uint32_t>& stack, M&& multipole, F&& far,
-            N&& near) const {
+  // alpha times the smallest old acceleration of the group's particles (0 without the
+  // relative criterion).
+  double relative_limit(const tree::Node& grp) const {
     double a_min = std::numeric_limits<double>::infinity();
     if (relative)
       for (std::uint32_t i = grp.first; i < grp.last; ++i)
         a_min = std::min(a_min, std::sqrt(prev.x[i] * prev.x[i] + prev.y[i] * prev.y[i] +
                                           prev.z[i] * prev.z[i]));
-    const double rel_limit = relative ? alpha * a_min : 0.0;
+    return relative ? alpha * a_min : 0.0;
+  }
+  template <class M, class F, class N>
+  void walk(const tree::Node& grp, std::vector<std::uint32_t>& stack, M&& multipole, F&& far,
+            N&& near) const {
+    walk(grp, relative_limit(grp), stack, multipole, far, near, [](std::uint32_t) {});
+  }
+  // The same with the relative criterion's limit given; `opened(k)` for each internal node
+  // opened.
+  template <class M, class F, class N, class O>
+  void walk(const tree::Node& grp, double rel_limit, std::vector<std::uint32_t>& stack,
+            M&& multipole, F&& far, N&& near, O&& opened) const {
     stack.assign(1, 0u);
     while (!stack.empty()) {
       const std::uint32_t k = stack.back();
@@ -203,28 +216,52 @@ struct Opening {
         else
           near(nd, k);
       } else {
+        opened(k);
         for (std::uint32_t c = nd.child + nd.nchild; c-- > nd.child;) stack.push_back(c);
       }
     }
   }
 };
 
-// The leaves within distance H of a box (the zeta pass's sources), in the walk's order.
-template <class F>
+// The leaves within distance H of a box (the zeta pass's sources), in the walk's order;
+// `opened(k)` for each internal node opened.
+template <class F, class O>
 void leaves_within(std::span<const tree::Node> nodes, const tree::Node& box, double H2,
-                   std::vector<std::uint32_t>& stack, F&& leaf) {
+                   std::vector<std::uint32_t>& stack, F&& leaf, O&& opened) {
   stack.assign(1, 0u);
   while (!stack.empty()) {
     const std::uint32_t k = stack.back();
     stack.pop_back();
     const tree::Node& nd = nodes[k];
     if (tree::box_gap2(nd, box) >= H2) continue;
-    if (nd.leaf())
+    if (nd.leaf()) {
       leaf(nd, k);
-    else
+    } else {
+      opened(k);
       for (std::uint32_t c = nd.child + nd.nchild; c-- > nd.child;) stack.push_back(c);
+    }
   }
 }
+template <class F>
+void leaves_within(std::span<const tree::Node> nodes, const tree::Node& box, double H2,
+                   std::vector<std::uint32_t>& stack, F&& leaf) {
+  leaves_within(nodes, box, H2, stack, leaf, [](std::uint32_t) {});
+}
+
+// A node this rank holds for its moments only, opened by a walk (over MPI ranks the essential
+// tree was not complete: a defect, said loudly after the parallel loop).
+struct PrunedOpened {
+  std::atomic<std::int64_t> node{-1};
+  void check(const tree::Node& nd, std::uint32_t k) {
+    if (nd.pruned()) node.store(k, std::memory_order_relaxed);
+  }
+  void raise() const {
+    if (const std::int64_t k = node.load(); k >= 0)
+      throw std::logic_error("gravity: a walk opened node " + std::to_string(k) +
+                             ", which this rank holds for its moments only (over MPI ranks "
+                             "the locally essential tree lacks it)");
+  }
+};
 
 double group_softening_max(const Inputs& in, const tree::Node& grp) {
   double H_max = 0;  // pairs beyond H_i add nothing to zeta_i
@@ -239,6 +276,7 @@ void zeta_pass(const Inputs& in, std::span<const tree::Node> nodes,
                std::span<const tree::Node> groups, std::span<double> zo_out) {
   const ConstVec3Span x = in.x;
   const auto ng = static_cast<std::int64_t>(groups.size());
+  PrunedOpened pruned;
 #pragma omp parallel
   {
     std::vector<double> sx, sy, sz, sm, v, cx, cy, cz, cm;
@@ -248,7 +286,8 @@ void zeta_pass(const Inputs& in, std::span<const tree::Node> nodes,
       const tree::Node& grp = groups[static_cast<std::size_t>(gg)];
       const double H_max = group_softening_max(in, grp);
       sx.clear(), sy.clear(), sz.clear(), sm.clear(), sid.clear();
-      leaves_within(nodes, grp, H_max * H_max, stack, [&](const tree::Node& nd, std::uint32_t) {
+      leaves_within(nodes, grp, H_max * H_max, stack, [&](const tree::Node& nd, std::uint32_t k) {
+        pruned.check(nd, k);
         sx.insert(sx.end(), x.x.data() + nd.first, x.x.data() + nd.last);
         sy.insert(sy.end(), x.y.data() + nd.first, x.y.data() + nd.last);
         sz.insert(sz.end(), x.z.data() + nd.first, x.z.data() + nd.last);
@@ -282,6 +321,7 @@ void zeta_pass(const Inputs& in, std::span<const tree::Node> nodes,
       }
     }
   }
+  pruned.raise();
 }
 
 template <SofteningKind S, PairSoftening P, class C>
@@ -293,6 +333,7 @@ GravityResult tree_sums(const Inputs& in, const Opening& open, std::span<const t
   const Moments& mo = *open.mo;
   std::uint64_t n_near = 0, n_far = 0, n_multi = 0, n_soft = 0;
   const auto ng = static_cast<std::int64_t>(groups.size());
+  PrunedOpened pruned;
 #pragma omp parallel reduction(+ : n_near, n_far, n_multi, n_soft)
   {
     Sources src;
@@ -309,8 +350,12 @@ GravityResult tree_sums(const Inputs& in, const Opening& open, std::span<const t
       mp.clear();
       open.walk(
           grp, stack, [&](std::uint32_t k) { mp.add(mo, k); },
-          [&](const tree::Node& nd, std::uint32_t) { far.add(p, nd.first, nd.last); },
-          [&](const tree::Node& nd, std::uint32_t) {
+          [&](const tree::Node& nd, std::uint32_t k) {
+            pruned.check(nd, k);
+            far.add(p, nd.first, nd.last);
+          },
+          [&](const tree::Node& nd, std::uint32_t k) {
+            pruned.check(nd, k);
             src.add(p, nd.first, nd.last, with_grad_h<C>);
           });
       std::uint64_t sinks = 0;
@@ -330,16 +375,12 @@ GravityResult tree_sums(const Inputs& in, const Opening& open, std::span<const t
       n_multi += sinks * mp.size();
     }
   }
+  pruned.raise();
   res.particle_interactions = n_near + n_far;
   res.near_interactions = n_near;
   res.softened_interactions = n_soft;
   res.multipole_interactions = n_multi;
   return res;
-}
-
-void ascending_unique(std::vector<std::uint32_t>& v) {
-  std::sort(v.begin(), v.end());
-  v.erase(std::unique(v.begin(), v.end()), v.end());
 }
 
 }  // namespace
@@ -379,30 +420,49 @@ std::vector<tree::Node> TreeWalk::split_groups(std::vector<tree::Node> groups) c
                                   config_.group_split_ratio);
 }
 
-void TreeWalk::opened_leaves(const WalkTree& t, std::span<const tree::Node> groups,
-                             std::span<const std::uint8_t> active, std::vector<std::uint32_t>& all,
-                             std::vector<std::uint32_t>& near) const {
-  const Opening open(t, config_, previous_acc_);
+std::vector<Probe> TreeWalk::probes(std::span<const tree::Node> clusters,
+                                    std::span<const std::uint8_t> active) const {
   const Inputs in = inputs(active);
-  std::vector<std::uint32_t> stack;
-  auto leaf = [&](const tree::Node&, std::uint32_t k) { all.push_back(k); };
-  for (const tree::Node& grp : groups) {
-    // The zeta pass reads the z-sources of every group, active or not.
-    if (supports_->grad_h) {
-      const double H_max = group_softening_max(in, grp);
-      leaves_within(t.nodes, grp, H_max * H_max, stack,
-                    [&](const tree::Node&, std::uint32_t k) { near.push_back(k); });
+  const Opening open(WalkTree{}, config_, previous_acc_);
+  std::vector<Probe> out;
+  out.reserve(clusters.size());
+  for (const tree::Node& c : clusters)
+    out.push_back(Probe{c, open.relative_limit(c),
+                        supports_->grad_h ? group_softening_max(in, c) : 0.0,
+                        tree::any_marked(c, active)});
+  return out;
+}
+
+std::vector<std::uint8_t> probe_walks(const WalkTree& t, const GravityConfig& config, bool relative,
+                                      std::span<const Probe> probes) {
+  Opening open(t, config, ConstVec3Span{});
+  open.relative = relative && config.relative_alpha > 0;
+  const std::size_t nn = t.nodes.size();
+  std::vector<std::uint8_t> marks(nn, 0);
+  const auto np = static_cast<std::int64_t>(probes.size());
+#pragma omp parallel
+  {
+    std::vector<std::uint8_t> mine(nn, 0);
+    std::vector<std::uint32_t> stack;
+    auto opened = [&](std::uint32_t k) { mine[k] |= probe_opened; };
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t q = 0; q < np; ++q) {
+      const Probe& pr = probes[static_cast<std::size_t>(q)];
+      if (pr.zeta_reach > 0)
+        leaves_within(
+            t.nodes, pr.box, pr.zeta_reach * pr.zeta_reach, stack,
+            [&](const tree::Node&, std::uint32_t k) { mine[k] |= probe_near; }, opened);
+      if (!pr.active) continue;
+      open.walk(
+          pr.box, pr.relative_limit, stack, [](std::uint32_t) {},
+          [&](const tree::Node&, std::uint32_t k) { mine[k] |= probe_summed; },
+          [&](const tree::Node&, std::uint32_t k) { mine[k] |= probe_summed | probe_near; },
+          opened);
     }
-    if (!tree::any_marked(grp, active)) continue;
-    open.walk(
-        grp, stack, [](std::uint32_t) {}, leaf,
-        [&](const tree::Node&, std::uint32_t k) {
-          all.push_back(k);
-          near.push_back(k);
-        });
+#pragma omp critical(probe_marks)
+    for (std::size_t k = 0; k < nn; ++k) marks[k] |= mine[k];
   }
-  ascending_unique(all);
-  ascending_unique(near);
+  return marks;
 }
 
 double TreeWalk::zeta(const WalkTree& t, std::span<const tree::Node> groups) {

@@ -31,6 +31,28 @@ struct WalkTree {
   const Moments* moments = nullptr;
 };
 
+/// A box standing for the sink groups inside it: its walk opens every node their walks open,
+/// because each opening criterion is monotone (the box is nearer every node than any group in
+/// it, its largest reach and its smallest old acceleration bound theirs). Over MPI ranks each
+/// rank sends probes for clusters of its groups, and each owner walks them over its part of
+/// the tree to find what of it the groups' walks need.
+struct Probe {
+  tree::Node box;         ///< tight box; h_max the largest reach (TreeWalk::reach)
+  double relative_limit;  ///< alpha times the smallest old acceleration (0 without)
+  double zeta_reach;      ///< largest softening support, with the grad-h terms (else 0)
+  bool active;            ///< holds an active sink (else only the zeta pass reads sources)
+};
+
+/// probe_walks' marks per node: opened (an internal node whose children the walks test),
+/// summed (a leaf whose particles the walks sum), near (a leaf whose particles' z the sums or
+/// the zeta pass read).
+inline constexpr std::uint8_t probe_opened = 1, probe_summed = 2, probe_near = 4;
+
+/// What the walks of `probes` do with each node of `tree` (marks as above, or 0 if untouched);
+/// `relative`: the relative opening criterion is on (the walks have old accelerations).
+std::vector<std::uint8_t> probe_walks(const WalkTree& tree, const GravityConfig& config,
+                                      bool relative, std::span<const Probe> probes);
+
 class TreeWalk {
  public:
   /// The particles (sinks and sources alike) and the solver; checks them as compute_gravity
@@ -48,12 +70,10 @@ class TreeWalk {
   /// The sink groups from a tree's groups (tree::group_nodes): those of mixed supports split
   /// (tree::split_mixed_groups, config.group_split_ratio).
   std::vector<tree::Node> split_groups(std::vector<tree::Node> groups) const;
-  /// The leaves (node indices, each once, ascending) that the walks of `groups` open: `all`,
-  /// and of those the ones within the groups' supports (`near`, whose particles' z the sums
-  /// read). Groups without a particle marked in `active` (empty: all) are skipped for `all`.
-  void opened_leaves(const WalkTree& tree, std::span<const tree::Node> groups,
-                     std::span<const std::uint8_t> active, std::vector<std::uint32_t>& all,
-                     std::vector<std::uint32_t>& near) const;
+  /// Probes for `clusters` (ranges of consecutive sink groups of this walk's particles), for
+  /// the owners of the tree's other parts to list what the groups' walks need.
+  std::vector<Probe> probes(std::span<const tree::Node> clusters,
+                            std::span<const std::uint8_t> active) const;
   bool grad_h() const;
   /// The grad-h terms' z = zeta / Omega of every particle of `groups` (nothing without the
   /// terms); returns the seconds it took.

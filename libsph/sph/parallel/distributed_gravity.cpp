@@ -7,12 +7,13 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "sph/core/error.hpp"
 #include "sph/gravity/tree_walk.hpp"
-#include "sph/parallel/global_moments.hpp"
-#include "sph/parallel/global_octree.hpp"
+#include "sph/parallel/essential_tree.hpp"
+#include "sph/parallel/rank_tree.hpp"
 
 namespace sph::parallel {
 namespace {
@@ -34,41 +35,37 @@ struct Layout {
 // node array with the held leaves' ranges renumbered into these arrays.
 class Assembly {
  public:
-  Assembly(const GlobalOctree& t, Layout layout, std::vector<std::span<const double>> own)
-      : t_(t), layout_(layout), own_(std::move(own)) {}
+  Assembly(const RankTree& t, Layout layout, std::vector<std::span<const double>> own)
+      : t_(t), layout_(layout), own_(std::move(own)), own_leaves_(t.own_leaves()) {}
 
-  bool owned(std::uint32_t leaf) const {
-    const std::uint32_t first = t_.nodes[leaf].first;
-    return first >= t_.first_local && first < t_.first_local + t_.local_count;
-  }
-  bool held(std::uint32_t leaf) const { return owned(leaf) || imported_.count(leaf) != 0; }
   void import(std::uint32_t leaf, std::vector<double> columns) {
     imported_[leaf] = std::move(columns);
   }
 
   void assemble() {
-    for (auto& c : cols_) c.clear();
     cols_.assign(layout_.columns(), {});
     global_.clear();
     nodes_ = t_.nodes;
-    local_first_.assign(t_.nodes.size(), 0);
-    for (const std::uint32_t k : t_.leaves) {
+    local_first_.clear();
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> held;  // (global first, node)
+    for (const std::uint32_t k : own_leaves_) held.emplace_back(t_.nodes[k].first, k);
+    for (const auto& [k, v] : imported_) held.emplace_back(t_.nodes[k].first, k);
+    std::sort(held.begin(), held.end());
+    const std::size_t lo = t_.first_local();
+    for (const auto& [first, k] : held) {
       tree::Node& nd = nodes_[k];
       const std::uint32_t count = nd.count(), at = static_cast<std::uint32_t>(global_.size());
       local_first_[k] = at;
-      if (owned(k)) {
-        const std::size_t from = nd.first - t_.first_local;
+      if (t_.owns(k)) {
+        const std::size_t from = nd.first - lo;
         for (std::size_t c = 0; c < cols_.size(); ++c)
           cols_[c].insert(cols_[c].end(), own_[c].begin() + static_cast<std::ptrdiff_t>(from),
                           own_[c].begin() + static_cast<std::ptrdiff_t>(from + count));
-      } else if (const auto it = imported_.find(k); it != imported_.end()) {
-        for (std::size_t c = 0; c < cols_.size(); ++c)
-          cols_[c].insert(cols_[c].end(),
-                          it->second.begin() + static_cast<std::ptrdiff_t>(c * count),
-                          it->second.begin() + static_cast<std::ptrdiff_t>((c + 1) * count));
       } else {
-        nd.first = nd.last = 0;  // not held: a walk never opens it
-        continue;
+        const std::vector<double>& v = imported_.at(k);
+        for (std::size_t c = 0; c < cols_.size(); ++c)
+          cols_[c].insert(cols_[c].end(), v.begin() + static_cast<std::ptrdiff_t>(c * count),
+                          v.begin() + static_cast<std::ptrdiff_t>((c + 1) * count));
       }
       for (std::uint32_t j = nd.first; j < nd.last; ++j) global_.push_back(j);
       nd.first = at;
@@ -95,11 +92,12 @@ class Assembly {
     return g;
   }
   const std::vector<tree::Node>& nodes() const { return nodes_; }
-  std::uint32_t local_first(std::uint32_t leaf) const { return local_first_[leaf]; }
+  /// Where held leaf k's particles start in the arrays.
+  std::uint32_t local_first(std::uint32_t leaf) const { return local_first_.at(leaf); }
   /// Where this rank's own particles start in the arrays (they are contiguous).
   std::size_t own_offset() const {
     const auto it = std::lower_bound(global_.begin(), global_.end(),
-                                     static_cast<std::uint32_t>(t_.first_local));
+                                     static_cast<std::uint32_t>(t_.first_local()));
     return static_cast<std::size_t>(it - global_.begin());
   }
   /// The local index of held global index j.
@@ -112,14 +110,15 @@ class Assembly {
   std::uint32_t global(std::uint32_t local) const { return global_[local]; }
 
  private:
-  const GlobalOctree& t_;
+  const RankTree& t_;
   Layout layout_;
   std::vector<std::span<const double>> own_;
+  std::vector<std::uint32_t> own_leaves_;
   std::map<std::uint32_t, std::vector<double>> imported_;
   std::vector<std::vector<double>> cols_;
-  std::vector<std::uint32_t> global_;       // each held particle's global index, ascending
-  std::vector<tree::Node> nodes_;           // leaves renumbered
-  std::vector<std::uint32_t> local_first_;  // per leaf node
+  std::vector<std::uint32_t> global_;  // each held particle's global index, ascending
+  std::vector<tree::Node> nodes_;      // leaves renumbered
+  std::unordered_map<std::uint32_t, std::uint32_t> local_first_;  // per held leaf
 };
 
 // Groups from one numbering to the other (the same particles, boxes and supports).
@@ -133,57 +132,18 @@ std::vector<tree::Node> renumbered(std::vector<tree::Node> groups, F&& map) {
   return groups;
 }
 
-// One fetch round: `wanted` (leaf node indices, ascending) from their owners, each answered by
-// `serve(leaf, out)` on the owner (it appends `per_particle` values for each of the leaf's
-// particles), handed to `take(leaf, values)`.
-template <class Serve, class Take>
-void fetch(const GlobalOctree& t, std::span<const std::int64_t> offsets,
-           const std::vector<std::uint32_t>& wanted, std::size_t per_particle,
-           const Communicator& comm, Serve&& serve, Take&& take) {
-  const auto P = static_cast<std::size_t>(comm.size());
-  std::vector<std::vector<std::uint32_t>> asked(P);
-  for (const std::uint32_t k : wanted) {
-    const auto first = static_cast<std::int64_t>(t.nodes[k].first);
-    const auto r = static_cast<std::size_t>(
-        std::upper_bound(offsets.begin(), offsets.end(), first) - offsets.begin() - 1);
-    asked[r].push_back(k);
-  }
-  std::vector<std::vector<std::byte>> requests(P);
-  for (std::size_t r = 0; r < P; ++r) {
-    requests[r].resize(asked[r].size() * sizeof(std::uint32_t));
-    if (!asked[r].empty()) std::memcpy(requests[r].data(), asked[r].data(), requests[r].size());
-  }
-  const auto incoming = comm.exchange(requests);
-  std::vector<std::vector<std::byte>> replies(P);
-  std::vector<double> values;
-  for (std::size_t r = 0; r < P; ++r) {
-    values.clear();
-    const std::size_t count = incoming[r].size() / sizeof(std::uint32_t);
-    for (std::size_t e = 0; e < count; ++e) {
-      std::uint32_t k = 0;
-      std::memcpy(&k, incoming[r].data() + e * sizeof k, sizeof k);
-      if (k >= t.nodes.size() || !t.nodes[k].leaf())
-        throw std::runtime_error("distributed gravity: a request for a node that is no leaf");
-      serve(k, values);
-    }
-    replies[r].resize(values.size() * sizeof(double));
-    if (!values.empty()) std::memcpy(replies[r].data(), values.data(), replies[r].size());
-  }
-  const auto answers = comm.exchange(replies);
-  for (std::size_t r = 0; r < P; ++r) {
-    std::size_t at = 0;
-    for (const std::uint32_t k : asked[r]) {
-      const std::size_t n = per_particle * t.nodes[k].count();
-      if (at + n * sizeof(double) > answers[r].size())
-        throw std::runtime_error("distributed gravity: a cut answer");
-      std::vector<double> v(n);
-      if (n > 0) std::memcpy(v.data(), answers[r].data() + at, n * sizeof(double));
-      at += n * sizeof(double);
-      take(k, std::move(v));
-    }
-    if (at != answers[r].size())
-      throw std::runtime_error("distributed gravity: an answer longer than asked for");
-  }
+// Probes as bytes and back (tree::Node and doubles: trivially copyable).
+std::vector<std::byte> probe_bytes(std::span<const gravity::Probe> probes) {
+  std::vector<std::byte> out(probes.size() * sizeof(gravity::Probe));
+  if (!out.empty()) std::memcpy(out.data(), probes.data(), out.size());
+  return out;
+}
+std::vector<gravity::Probe> probes_from(std::span<const std::byte> in) {
+  if (in.size() % sizeof(gravity::Probe) != 0)
+    throw std::runtime_error("distributed gravity: a cut list of probes");
+  std::vector<gravity::Probe> out(in.size() / sizeof(gravity::Probe));
+  if (!out.empty()) std::memcpy(out.data(), in.data(), in.size());
+  return out;
 }
 
 // Consecutive sink groups merged into boxes of up to `most` particles, for the dry walk that
@@ -232,6 +192,8 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
   if (keys.size() != n || (!active.empty() && active.size() != n) || acc_out.x.size() != n ||
       (!pot_out.empty() && pot_out.size() != n))
     throw std::invalid_argument("distributed gravity: one key, flag and result per particle");
+  const auto P = static_cast<std::size_t>(comm.size());
+  const auto me = static_cast<std::size_t>(comm.rank());
   gravity::GravityResult res;
   double t0 = now();
   std::vector<double> reach, no_h;
@@ -239,14 +201,9 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
     const gravity::TreeWalk own(x, mass, h, cfg, prev, grad_h);  // checks as compute_gravity
     reach.assign(own.reach().begin(), own.reach().end());
   }
-  const GlobalOctree t = build_global_octree(keys, x, reach, 1.0, cfg.leaf_size, comm);
-  const gravity::Moments mo = global_moments(t, x, mass, comm);
-  std::vector<std::int64_t> offsets =
-      comm.gather_all(std::vector<std::int64_t>{static_cast<std::int64_t>(n)});
-  offsets.insert(offsets.begin(), 0);
-  for (std::size_t r = 1; r < offsets.size(); ++r) offsets[r] += offsets[r - 1];
-  const auto lo = static_cast<std::uint32_t>(t.first_local);
-  const auto hi = static_cast<std::uint32_t>(t.first_local + n);
+  RankTree t = build_rank_tree(keys, x, mass, reach, 1.0, cfg.leaf_size, comm);
+  const auto lo = static_cast<std::uint32_t>(t.first_local());
+  const auto hi = static_cast<std::uint32_t>(t.first_local() + n);
 
   const Layout lay{!h.empty(), grad_h.active() && cfg.softening != gravity::SofteningKind::fixed,
                    !prev.x.empty()};
@@ -256,43 +213,62 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
   if (lay.previous) own.insert(own.end(), {prev.x, prev.y, prev.z});
   Assembly as(t, lay, own);
   const std::size_t ncol = lay.columns();
-  // An owner answers from its own particles' columns (a leaf has one owner).
-  auto serve_columns = [&](std::uint32_t k, std::vector<double>& out) {
-    const std::size_t at = t.nodes[k].first - lo, count = t.nodes[k].count();
-    for (std::size_t c = 0; c < ncol; ++c)
-      out.insert(out.end(), own[c].begin() + static_cast<std::ptrdiff_t>(at),
-                 own[c].begin() + static_cast<std::ptrdiff_t>(at + count));
-  };
   auto import_columns = [&](std::uint32_t k, std::vector<double> v) { as.import(k, std::move(v)); };
+  // Per rank: the leaves sent to it marked near (in the order sent) and received from it.
+  std::vector<std::vector<std::uint32_t>> near_sent(P), near_got(P);
+  std::vector<std::vector<std::uint32_t>> sent_whole(P);  // local roots sent whole in round 1
 
-  // The serial groups that hold a particle of this rank, and round 1: the other ranks' part
-  // of those that straddle a domain boundary.
+  // The serial groups that hold a particle of this rank (groups of the top and of this rank's
+  // subtrees are the serial ones: a pruned local root of another rank makes a group of its
+  // own, outside this rank's range), and round 1: the other ranks' part of those that
+  // straddle a domain boundary, whole subtrees of their local roots.
   std::vector<tree::Node> mine;
   for (const tree::Node& g : tree::group_nodes(t.nodes, cfg.group_size))
     if (g.last > lo && g.first < hi) mine.push_back(g);
-  std::vector<std::uint32_t> wanted;
-  for (const tree::Node& g : mine) {
-    if (g.first >= lo && g.last <= hi) continue;
-    // The group's leaves (leaves are in particle order).
-    auto k = std::lower_bound(
-        t.leaves.begin(), t.leaves.end(), g.first,
-        [&](std::uint32_t leaf, std::uint32_t first) { return t.nodes[leaf].first < first; });
-    for (; k != t.leaves.end() && t.nodes[*k].first < g.last; ++k)
-      if (!as.owned(*k)) wanted.push_back(*k);
+  {
+    std::vector<std::vector<std::byte>> requests(P);
+    for (const tree::Node& g : mine) {
+      if (g.first >= lo && g.last <= hi) continue;
+      for (std::uint32_t k = 0; k < t.top_count; ++k) {
+        const std::int32_t o = t.top_owner[k];
+        const tree::Node& nd = t.nodes[k];
+        if (o >= 0 && o != comm.rank() && nd.first >= g.first && nd.last <= g.last) {
+          const std::size_t at = requests[static_cast<std::size_t>(o)].size();
+          requests[static_cast<std::size_t>(o)].resize(at + sizeof k);
+          std::memcpy(requests[static_cast<std::size_t>(o)].data() + at, &k, sizeof k);
+        }
+      }
+    }
+    const auto asked = comm.exchange(requests);
+    std::vector<std::vector<std::byte>> pieces(P);
+    for (std::size_t r = 0; r < P; ++r) {
+      for (std::size_t at = 0; at + sizeof(std::uint32_t) <= asked[r].size();
+           at += sizeof(std::uint32_t)) {
+        std::uint32_t k = 0;
+        std::memcpy(&k, asked[r].data() + at, sizeof k);
+        if (k >= t.top_count || t.top_owner[k] != comm.rank())
+          throw std::runtime_error("distributed gravity: a request for a node not owned here");
+        pack_subtree(t, k, {}, own, pieces[r], near_sent[r]);
+        sent_whole[r].push_back(k);
+      }
+    }
+    const auto got = comm.exchange(pieces);
+    for (std::size_t r = 0; r < P; ++r)
+      unpack_subtrees(t, got[r], ncol, import_columns, near_got[r]);
   }
-  fetch(t, offsets, wanted, ncol, comm, serve_columns, import_columns);
   as.assemble();
 
   // The sink groups as the serial run splits them, those with a particle of this rank, and
-  // the leaves their walks open (the same decisions as the sums below).
+  // probes for clusters of them; each rank walks every other rank's probes over its
+  // subtrees and sends what they open (round 2).
   std::vector<tree::Node> pieces;
-  std::vector<std::uint32_t> opened, near;
   auto active_here = [&](const Assembly& a) {
     std::vector<std::uint8_t> mask(a.size(), 0);
     const std::size_t at = a.own_offset();
     for (std::size_t i = 0; i < n; ++i) mask[at + i] = active.empty() || active[i] ? 1 : 0;
     return mask;
   };
+  std::vector<gravity::Probe> probes;
   {
     const gravity::TreeWalk w(as.position(), as.column(3), as.h(), cfg, as.previous(),
                               as.grad_h(grad_h));
@@ -301,41 +277,61 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
         w.split_groups(renumbered(mine, [&](std::uint32_t j) { return as.local(j); }));
     std::erase_if(split,
                   [&](const tree::Node& g) { return g.last <= own_at || g.first >= own_at + n; });
-    const gravity::WalkTree wt{as.nodes(), &mo};
-    w.opened_leaves(wt, clusters(split, cluster_size * cfg.group_size), active_here(as), opened,
-                    near);
+    probes = w.probes(clusters(split, cluster_size * cfg.group_size), active_here(as));
     pieces = renumbered(split, [&](std::uint32_t j) { return as.global(j); });
-    // Node indices of the walk are the global tree's.
   }
-  // Round 2: the opened leaves' particles.
-  wanted.clear();
-  std::set_union(opened.begin(), opened.end(), near.begin(), near.end(),
-                 std::back_inserter(wanted));
-  std::erase_if(wanted, [&](std::uint32_t k) { return as.held(k); });
-  fetch(t, offsets, wanted, ncol, comm, serve_columns, import_columns);
+  {
+    const std::vector<std::vector<std::byte>> send(P, probe_bytes(probes));
+    const auto theirs = comm.exchange(send);
+    std::vector<std::vector<std::byte>> out(P);
+    const gravity::WalkTree wt{t.nodes, &t.moments};
+    for (std::size_t r = 0; r < P; ++r) {
+      if (r == me) continue;
+      const std::vector<gravity::Probe> pr = probes_from(theirs[r]);
+      if (pr.empty()) continue;
+      const std::vector<std::uint8_t> marks = gravity::probe_walks(wt, cfg, lay.previous, pr);
+      for (std::uint32_t k = 0; k < t.top_count; ++k)
+        if (t.top_owner[k] == comm.rank() && marks[k] != 0 &&
+            std::find(sent_whole[r].begin(), sent_whole[r].end(), k) == sent_whole[r].end())
+          pack_subtree(t, k, marks, own, out[r], near_sent[r]);
+    }
+    const auto got = comm.exchange(out);
+    for (std::size_t r = 0; r < P; ++r)
+      unpack_subtrees(t, got[r], ncol, import_columns, near_got[r]);
+  }
   as.assemble();
 
   gravity::TreeWalk w(as.position(), as.column(3), as.h(), cfg, as.previous(), as.grad_h(grad_h));
-  const gravity::WalkTree wt{as.nodes(), &mo};
+  const gravity::WalkTree wt{as.nodes(), &t.moments};
   const std::vector<tree::Node> groups =
       renumbered(pieces, [&](std::uint32_t j) { return as.local(j); });
   res.seconds_tree = now() - t0;
   res.seconds_grad_h = w.zeta(wt, groups);
-  if (lay.grad_h) {  // Round 3: the owners' z of the near leaves held here.
+  if (lay.grad_h) {  // Round 3: the owners' z of the near leaves sent.
     t0 = now();
-    wanted.clear();
-    for (const std::uint32_t k : near)
-      if (!as.owned(k)) wanted.push_back(k);
     const std::span<double> zo = w.zeta_over_omega();
-    fetch(
-        t, offsets, wanted, 1, comm,
-        [&](std::uint32_t k, std::vector<double>& out) {
-          const std::uint32_t at = as.local_first(k);
-          out.insert(out.end(), zo.begin() + at, zo.begin() + at + t.nodes[k].count());
-        },
-        [&](std::uint32_t k, std::vector<double> v) {
-          std::copy(v.begin(), v.end(), zo.begin() + as.local_first(k));
-        });
+    const std::size_t own_at = as.own_offset();
+    std::vector<std::vector<std::byte>> out(P);
+    for (std::size_t r = 0; r < P; ++r)
+      for (const std::uint32_t k : near_sent[r]) {
+        const tree::Node& nd = t.nodes[k];
+        const std::size_t at = out[r].size(), from = own_at + (nd.first - lo);
+        out[r].resize(at + nd.count() * sizeof(double));
+        std::memcpy(out[r].data() + at, zo.data() + from, nd.count() * sizeof(double));
+      }
+    const auto got = comm.exchange(out);
+    for (std::size_t r = 0; r < P; ++r) {
+      std::size_t at = 0;
+      for (const std::uint32_t k : near_got[r]) {
+        const std::size_t count = t.nodes[k].count() * sizeof(double);
+        if (at + count > got[r].size())
+          throw std::runtime_error("distributed gravity: a cut answer");
+        std::memcpy(zo.data() + as.local_first(k), got[r].data() + at, count);
+        at += count;
+      }
+      if (at != got[r].size())
+        throw std::runtime_error("distributed gravity: an answer longer than asked for");
+    }
     res.seconds_grad_h += now() - t0;
   }
 

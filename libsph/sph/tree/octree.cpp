@@ -18,8 +18,8 @@ inline std::uint32_t digit(std::uint64_t key, int level) {
 
 // First index in [lo, hi) whose digit exceeds `o`. A plain binary search, well defined for
 // any key order (with sorted keys it is the exact split point).
-std::uint32_t split_after(const std::vector<std::uint64_t>& keys, std::uint32_t lo,
-                          std::uint32_t hi, int level, std::uint32_t o) {
+std::uint32_t split_after(std::span<const std::uint64_t> keys, std::uint32_t lo, std::uint32_t hi,
+                          int level, std::uint32_t o) {
   while (lo < hi) {
     const std::uint32_t mid = lo + (hi - lo) / 2;
     if (digit(keys[mid], level) <= o)
@@ -31,6 +31,39 @@ std::uint32_t split_after(const std::vector<std::uint64_t>& keys, std::uint32_t 
 }
 
 }  // namespace
+
+void subdivide(std::vector<Node>& nodes, std::span<const Subdivision> roots,
+               std::span<const std::uint64_t> keys, std::uint32_t key_offset,
+               std::uint32_t leaf_size) {
+  leaf_size = std::max<std::uint32_t>(leaf_size, 1);
+  // level[k - start] is the key level at which appended node k splits next.
+  const std::size_t start = nodes.size();
+  std::vector<int> level;
+  auto split = [&](std::size_t k, int lev) {
+    const std::uint32_t first = nodes[k].first - key_offset, last = nodes[k].last - key_offset;
+    if (last - first <= leaf_size) return;
+    std::array<std::uint32_t, 9> s{};
+    std::uint32_t nonempty = 0;
+    for (; lev < morton_bits; ++lev) {
+      s[0] = first;
+      for (std::uint32_t o = 0; o < 8; ++o)
+        s[o + 1] = o == 7 ? last : split_after(keys, s[o], last, lev, o);
+      nonempty = 0;
+      for (std::uint32_t o = 0; o < 8; ++o) nonempty += s[o + 1] > s[o] ? 1u : 0u;
+      if (nonempty > 1) break;  // otherwise all in one octant: skip the level
+    }
+    if (lev >= morton_bits) return;  // identical keys: an oversized leaf
+    nodes[k].child = static_cast<std::uint32_t>(nodes.size());
+    nodes[k].nchild = nonempty;
+    for (std::uint32_t o = 0; o < 8; ++o) {
+      if (s[o + 1] == s[o]) continue;
+      nodes.push_back(Node{{}, {}, 0.0, s[o] + key_offset, s[o + 1] + key_offset, 0, 0});
+      level.push_back(lev + 1);
+    }
+  };
+  for (const Subdivision& r : roots) split(r.node, r.level);
+  for (std::size_t k = start; k < nodes.size(); ++k) split(k, level[k - start]);
+}
 
 void Octree::build(ConstVec3Span position, std::span<const double> radius, double radius_factor,
                    std::uint32_t leaf_size) {
@@ -56,35 +89,10 @@ void Octree::build(ConstVec3Span position, const std::vector<std::uint64_t>& key
 
   sorted_ = std::is_sorted(keys.begin(), keys.end());
 
-  // Breadth-first subdivision; level[k] is the key level at which node k splits next.
   nodes_.reserve(2 * n_ / leaf_size_ + 16);
-  std::vector<int> level;
-  level.reserve(nodes_.capacity());
   nodes_.push_back(Node{{}, {}, 0.0, 0, static_cast<std::uint32_t>(n_), 0, 0});
-  level.push_back(0);
-  for (std::size_t k = 0; k < nodes_.size(); ++k) {
-    const std::uint32_t first = nodes_[k].first, last = nodes_[k].last;
-    if (last - first <= leaf_size_) continue;
-    int lev = level[k];
-    std::array<std::uint32_t, 9> s{};
-    std::uint32_t nonempty = 0;
-    for (; lev < morton_bits; ++lev) {
-      s[0] = first;
-      for (std::uint32_t o = 0; o < 8; ++o)
-        s[o + 1] = o == 7 ? last : split_after(keys, s[o], last, lev, o);
-      nonempty = 0;
-      for (std::uint32_t o = 0; o < 8; ++o) nonempty += s[o + 1] > s[o] ? 1u : 0u;
-      if (nonempty > 1) break;  // otherwise all in one octant: skip the level
-    }
-    if (lev >= morton_bits) continue;  // identical keys: an oversized leaf
-    nodes_[k].child = static_cast<std::uint32_t>(nodes_.size());
-    nodes_[k].nchild = nonempty;
-    for (std::uint32_t o = 0; o < 8; ++o) {
-      if (s[o + 1] == s[o]) continue;
-      nodes_.push_back(Node{{}, {}, 0.0, s[o], s[o + 1], 0, 0});
-      level.push_back(lev + 1);
-    }
-  }
+  const Subdivision root{0, 0};
+  subdivide(nodes_, std::span(&root, 1), keys, 0, leaf_size_);
   for (std::size_t k = 0; k < nodes_.size(); ++k)
     if (nodes_[k].leaf()) leaves_.push_back(static_cast<std::uint32_t>(k));
   std::sort(leaves_.begin(), leaves_.end(),
@@ -112,45 +120,52 @@ void Octree::fit_leaves(ConstVec3Span position, std::span<const double> radius, 
   const auto nl = static_cast<std::int64_t>(leaves_.size());
 #pragma omp parallel for schedule(static)
   for (std::int64_t l = 0; l < nl; ++l) {
-    Node& nd = nodes_[leaves_[static_cast<std::size_t>(l)]];
-    if (boxes) {
-      for (int c = 0; c < 3; ++c) {
-        const auto p = position[c];
-        double lo = p[nd.first], hi = p[nd.first];
-        for (std::uint32_t i = nd.first + 1; i < nd.last; ++i) {
-          lo = std::min(lo, p[i]);
-          hi = std::max(hi, p[i]);
-        }
-        nd.lo[c] = lo;
-        nd.hi[c] = hi;
-      }
-    }
-    double hm = 0;
-    if (!radius.empty())
-      for (std::uint32_t i = nd.first; i < nd.last; ++i) hm = std::max(hm, radius[i]);
-    nd.h_max = factor * hm;
+    fit_leaf(nodes_[leaves_[static_cast<std::size_t>(l)]], position, radius, factor, 0, boxes);
   }
 }
 
+void fit_leaf(Node& nd, ConstVec3Span position, std::span<const double> radius, double factor,
+              std::uint32_t offset, bool boxes) {
+  const std::uint32_t a = nd.first - offset, b = nd.last - offset;
+  if (boxes) {
+    for (int c = 0; c < 3; ++c) {
+      const auto p = position[c];
+      double lo = p[a], hi = p[a];
+      for (std::uint32_t i = a + 1; i < b; ++i) {
+        lo = std::min(lo, p[i]);
+        hi = std::max(hi, p[i]);
+      }
+      nd.lo[c] = lo;
+      nd.hi[c] = hi;
+    }
+  }
+  double hm = 0;
+  if (!radius.empty())
+    for (std::uint32_t i = a; i < b; ++i) hm = std::max(hm, radius[i]);
+  nd.h_max = factor * hm;
+}
+
 void Octree::fit_internal(bool boxes) {
-  for (std::size_t k = nodes_.size(); k-- > 0;) {
-    Node& nd = nodes_[k];
-    if (nd.leaf()) continue;
-    const Node& c0 = nodes_[nd.child];
-    if (boxes) {
-      nd.lo = c0.lo;
-      nd.hi = c0.hi;
-    }
-    nd.h_max = c0.h_max;
-    for (std::uint32_t ch = nd.child + 1; ch < nd.child + nd.nchild; ++ch) {
-      const Node& cn = nodes_[ch];
-      if (boxes)
-        for (int c = 0; c < 3; ++c) {
-          nd.lo[c] = std::min(nd.lo[c], cn.lo[c]);
-          nd.hi[c] = std::max(nd.hi[c], cn.hi[c]);
-        }
-      nd.h_max = std::max(nd.h_max, cn.h_max);
-    }
+  for (std::size_t k = nodes_.size(); k-- > 0;)
+    if (!nodes_[k].leaf()) fit_to_children(nodes_, k, boxes);
+}
+
+void fit_to_children(std::span<Node> nodes, std::size_t k, bool boxes) {
+  Node& nd = nodes[k];
+  const Node& c0 = nodes[nd.child];
+  if (boxes) {
+    nd.lo = c0.lo;
+    nd.hi = c0.hi;
+  }
+  nd.h_max = c0.h_max;
+  for (std::uint32_t ch = nd.child + 1; ch < nd.child + nd.nchild; ++ch) {
+    const Node& cn = nodes[ch];
+    if (boxes)
+      for (int c = 0; c < 3; ++c) {
+        nd.lo[c] = std::min(nd.lo[c], cn.lo[c]);
+        nd.hi[c] = std::max(nd.hi[c], cn.hi[c]);
+      }
+    nd.h_max = std::max(nd.h_max, cn.h_max);
   }
 }
 

@@ -30,7 +30,11 @@ struct Node {
   std::uint32_t child;           ///< index of the first child (children are contiguous)
   std::uint32_t nchild;          ///< number of children; 0 for a leaf
   bool leaf() const { return nchild == 0; }
+  /// A node held for its box and moments only (over MPI ranks: another rank's, whose
+  /// children or particles this rank does not hold); a walk must never open it.
+  bool pruned() const { return nchild == 0 && child == pruned_child; }
   std::uint32_t count() const { return last - first; }
+  static constexpr std::uint32_t pruned_child = 0xffffffffu;
 };
 
 /// Squared gap between the tight boxes of two nodes (0 if they overlap).
@@ -101,6 +105,26 @@ class Octree {
   std::uint32_t leaf_size_ = 16;
   bool sorted_ = true;
 };
+
+/// A node to subdivide and the key level at which it splits next.
+struct Subdivision {
+  std::uint32_t node;
+  int level;
+};
+/// Octree::build's subdivision: each of `roots` (nodes of `nodes`, ranges offset by
+/// `key_offset` from the indices of the sorted `keys`), then their children breadth first,
+/// appended to `nodes` (children contiguous, after their parents; boxes left unset). Over MPI
+/// ranks a rank subdivides the serial tree's nodes inside its domain this way.
+void subdivide(std::vector<Node>& nodes, std::span<const Subdivision> roots,
+               std::span<const std::uint64_t> keys, std::uint32_t key_offset,
+               std::uint32_t leaf_size);
+
+/// A leaf's tight box (if `boxes`) and h_max = factor * its largest radius, from the particles
+/// of its range less `offset` (the index of `position`'s first entry).
+void fit_leaf(Node& nd, ConstVec3Span position, std::span<const double> radius, double factor,
+              std::uint32_t offset = 0, bool boxes = true);
+/// Node k's tight box (if `boxes`) and h_max from its children's (min and max: exact).
+void fit_to_children(std::span<Node> nodes, std::size_t k, bool boxes = true);
 
 /// Walk groups: whole subtrees of at most `group_size` particles, with runs of small
 /// consecutive siblings merged up to `group_size`; in particle order, partitioning the
