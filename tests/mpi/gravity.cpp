@@ -246,4 +246,66 @@ TEST(DistributedGravity, TheComparisonSeesAnotherOpeningAngle) {
             100);
 }
 
+// Memory per rank scales with its share (issue 22): a rank holds the top of the tree, its
+// own subtrees and particles, and of the other ranks' exactly the nodes its walks test and
+// the particles they read: counted here on the serial tree by walking this rank's sink groups
+// (gravity::probe_walks with one probe per group: the walks' own decisions).
+TEST(DistributedGravity, EachRankHoldsWhatItsWalksReadAndNothingElse) {
+  const Particles all = gravity_cloud(48000, 3);
+  const BoundingBox box = bounding_box(all.vec(Field::position));
+  const test::Decomposed d = test::decomposed_share(all, box, 64, world());
+  const Case c = cases()[0];
+  const Outcome got = distributed(d, c);
+  const Outcome want = serial(all, box, c);
+  const std::size_t first = first_global(d.particles.size()), n = d.particles.size();
+  EXPECT_EQ(world().sum(static_cast<std::int64_t>(differing(got, want, first))), 0);
+
+  Particles ref = all;
+  std::vector<std::uint64_t> keys = morton_keys(std::as_const(ref).vec(Field::position), box);
+  sort_by_key_and_id(ref, keys);
+  const gravity::TreeWalk walk(
+      std::as_const(ref).vec(Field::position), std::as_const(ref).real(Field::mass),
+      std::as_const(ref).real(Field::smoothing_length), c.config,
+      std::as_const(ref).vec(Field::acceleration), grad_h_terms(ref, true));
+  tree::Octree t;
+  t.build(std::as_const(ref).vec(Field::position), keys, walk.reach(), 1.0, c.config.leaf_size);
+  const gravity::Moments mo = gravity::node_moments(t, std::as_const(ref).vec(Field::position),
+                                                    std::as_const(ref).real(Field::mass));
+  std::vector<tree::Node> groups = walk.split_groups(tree::group_nodes(t, c.config.group_size));
+  std::erase_if(groups,
+                [&](const tree::Node& g) { return g.last <= first || g.first >= first + n; });
+  const std::vector<std::uint8_t> marks = gravity::probe_walks(
+      gravity::WalkTree{t.nodes(), &mo}, c.config, true, walk.probes(groups, {}));
+  const auto& nodes = t.nodes();
+  std::vector<std::int64_t> parent(nodes.size(), -1);
+  for (std::size_t k = 0; k < nodes.size(); ++k)
+    for (std::uint32_t ch = nodes[k].child; ch < nodes[k].child + nodes[k].nchild; ++ch)
+      parent[ch] = static_cast<std::int64_t>(k);
+  const auto counts = world().gather_all(std::vector<std::int64_t>{static_cast<std::int64_t>(n)});
+  std::vector<std::size_t> offsets{0};
+  for (const std::int64_t k : counts)
+    offsets.push_back(offsets.back() + static_cast<std::size_t>(k));
+  auto spans = [&](const tree::Node& nd) {
+    const auto at = std::upper_bound(offsets.begin(), offsets.end(), nd.first);
+    return nd.last > *at;
+  };
+  std::size_t need_nodes = 0, need_particles = n;
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    const tree::Node& nd = nodes[k];
+    const bool own = nd.first >= first && nd.last <= first + n;
+    const std::int64_t up = parent[k];
+    const bool top = spans(nd) || (up >= 0 && spans(nodes[static_cast<std::size_t>(up)]));
+    const bool tested = up >= 0 && (marks[static_cast<std::size_t>(up)] & gravity::probe_opened);
+    need_nodes += own || top || tested || k == 0;
+    if (!own && nd.leaf() && (marks[k] & (gravity::probe_summed | gravity::probe_near)))
+      need_particles += nd.count();
+  }
+  EXPECT_EQ(got.result.nodes_held, need_nodes);
+  EXPECT_EQ(got.result.particles_held, need_particles);
+  if (world().root())
+    std::printf("%d ranks: rank 0 holds %.3f of the nodes, %.3f of the particles\n", world().size(),
+                static_cast<double>(got.result.nodes_held) / static_cast<double>(nodes.size()),
+                static_cast<double>(got.result.particles_held) / static_cast<double>(all.size()));
+}
+
 }  // namespace

@@ -121,6 +121,8 @@ GravityResult tree_gravity(TreeWalk& walk, ConstVec3Span x, std::span<const doub
   GravityResult res = walk.walk(wt, groups, active, acc, pot);
   res.seconds_tree = seconds_tree;
   res.seconds_grad_h = seconds_grad_h;
+  res.nodes_held = t.nodes().size();
+  res.particles_held = x.x.size();
   return res;
 }
 

@@ -128,6 +128,9 @@ struct GravityResult {
   double seconds_tree = 0;                   ///< tree (or its radii, if shared), moments, groups
   double seconds_grad_h = 0;                 ///< the zeta pass of the grad-h terms
   double seconds_walk = 0;  ///< walk and sums (direct sums; fmm: expansions and pair sums)
+  /// Tree nodes and particles the tree code's walk held (over MPI ranks: this rank's locally
+  /// essential tree and the particles its walks read, its own among them).
+  std::uint64_t nodes_held = 0, particles_held = 0;
 };
 
 /// Gravitational acceleration (m/s^2) and specific potential (J/kg) of every particle.

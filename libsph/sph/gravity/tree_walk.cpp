@@ -434,30 +434,40 @@ std::vector<Probe> TreeWalk::probes(std::span<const tree::Node> clusters,
 }
 
 std::vector<std::uint8_t> probe_walks(const WalkTree& t, const GravityConfig& config, bool relative,
-                                      std::span<const Probe> probes) {
+                                      std::span<const Probe> probes,
+                                      std::span<const std::uint8_t> watched,
+                                      std::vector<std::uint8_t>* touched) {
   Opening open(t, config, ConstVec3Span{});
   open.relative = relative && config.relative_alpha > 0;
   const std::size_t nn = t.nodes.size();
   std::vector<std::uint8_t> marks(nn, 0);
+  if (touched) touched->assign(probes.size(), 0);
   const auto np = static_cast<std::int64_t>(probes.size());
 #pragma omp parallel
   {
     std::vector<std::uint8_t> mine(nn, 0);
     std::vector<std::uint32_t> stack;
-    auto opened = [&](std::uint32_t k) { mine[k] |= probe_opened; };
+    bool hit = false;
+    auto mark = [&](std::uint32_t k, std::uint8_t bits) {
+      mine[k] |= bits;
+      hit = hit || (!watched.empty() && watched[k] != 0);
+    };
+    auto opened = [&](std::uint32_t k) { mark(k, probe_opened); };
 #pragma omp for schedule(dynamic, 1)
     for (std::int64_t q = 0; q < np; ++q) {
       const Probe& pr = probes[static_cast<std::size_t>(q)];
+      hit = false;
       if (pr.zeta_reach > 0)
         leaves_within(
             t.nodes, pr.box, pr.zeta_reach * pr.zeta_reach, stack,
-            [&](const tree::Node&, std::uint32_t k) { mine[k] |= probe_near; }, opened);
-      if (!pr.active) continue;
-      open.walk(
-          pr.box, pr.relative_limit, stack, [](std::uint32_t) {},
-          [&](const tree::Node&, std::uint32_t k) { mine[k] |= probe_summed; },
-          [&](const tree::Node&, std::uint32_t k) { mine[k] |= probe_summed | probe_near; },
-          opened);
+            [&](const tree::Node&, std::uint32_t k) { mark(k, probe_near); }, opened);
+      if (pr.active)
+        open.walk(
+            pr.box, pr.relative_limit, stack, [](std::uint32_t) {},
+            [&](const tree::Node&, std::uint32_t k) { mark(k, probe_summed); },
+            [&](const tree::Node&, std::uint32_t k) { mark(k, probe_summed | probe_near); },
+            opened);
+      if (touched && hit) (*touched)[static_cast<std::size_t>(q)] = 1;
     }
 #pragma omp critical(probe_marks)
     for (std::size_t k = 0; k < nn; ++k) marks[k] |= mine[k];

@@ -49,9 +49,12 @@ struct Probe {
 inline constexpr std::uint8_t probe_opened = 1, probe_summed = 2, probe_near = 4;
 
 /// What the walks of `probes` do with each node of `tree` (marks as above, or 0 if untouched);
-/// `relative`: the relative opening criterion is on (the walks have old accelerations).
+/// `relative`: the relative opening criterion is on (the walks have old accelerations). With
+/// `touched`, also per probe whether its walk marks a node flagged in `watched`.
 std::vector<std::uint8_t> probe_walks(const WalkTree& tree, const GravityConfig& config,
-                                      bool relative, std::span<const Probe> probes);
+                                      bool relative, std::span<const Probe> probes,
+                                      std::span<const std::uint8_t> watched = {},
+                                      std::vector<std::uint8_t>* touched = nullptr);
 
 class TreeWalk {
  public:

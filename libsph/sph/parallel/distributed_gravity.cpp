@@ -132,28 +132,31 @@ std::vector<tree::Node> renumbered(std::vector<tree::Node> groups, F&& map) {
   return groups;
 }
 
-// Probes as bytes and back (tree::Node and doubles: trivially copyable).
-std::vector<std::byte> probe_bytes(std::span<const gravity::Probe> probes) {
-  std::vector<std::byte> out(probes.size() * sizeof(gravity::Probe));
-  if (!out.empty()) std::memcpy(out.data(), probes.data(), out.size());
+// Trivially copyable records (probes, indices) as bytes and back.
+template <class T>
+std::vector<std::byte> to_bytes(std::span<const T> v) {
+  std::vector<std::byte> out(v.size() * sizeof(T));
+  if (!out.empty()) std::memcpy(out.data(), v.data(), out.size());
   return out;
 }
-std::vector<gravity::Probe> probes_from(std::span<const std::byte> in) {
-  if (in.size() % sizeof(gravity::Probe) != 0)
-    throw std::runtime_error("distributed gravity: a cut list of probes");
-  std::vector<gravity::Probe> out(in.size() / sizeof(gravity::Probe));
+template <class T>
+std::vector<T> from_bytes(std::span<const std::byte> in) {
+  if (in.size() % sizeof(T) != 0) throw std::runtime_error("distributed gravity: a cut list");
+  std::vector<T> out(in.size() / sizeof(T));
   if (!out.empty()) std::memcpy(out.data(), in.data(), in.size());
   return out;
 }
 
-// Consecutive sink groups merged into boxes of up to `most` particles, for the dry walk that
-// lists the leaves to fetch. A box holding a group opens every node the group's walk opens
-// (each criterion is monotone: the box is nearer every node, its support and its smallest old
-// acceleration bound the group's), so walking the boxes lists a superset of the leaves, with
-// a few of the walks.
-std::vector<tree::Node> clusters(std::span<const tree::Node> groups, std::uint32_t most) {
+// Consecutive sink groups merged into boxes of up to `most` particles (each cluster's first
+// group in `begins`, and the end last). A box holding a group opens every node the group's
+// walk opens (gravity::Probe), so a cluster's walk tells whether its groups' walks may need
+// anything of a subtree.
+std::vector<tree::Node> clusters(std::span<const tree::Node> groups, std::uint32_t most,
+                                 std::vector<std::size_t>& begins) {
   std::vector<tree::Node> out;
-  for (const tree::Node& g : groups) {
+  begins.clear();
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    const tree::Node& g = groups[i];
     if (!out.empty() && out.back().last == g.first && out.back().count() + g.count() <= most) {
       tree::Node& c = out.back();
       for (int k = 0; k < 3; ++k) {
@@ -164,17 +167,19 @@ std::vector<tree::Node> clusters(std::span<const tree::Node> groups, std::uint32
       c.last = g.last;
     } else {
       out.push_back(g);
+      begins.push_back(i);
     }
   }
+  begins.push_back(groups.size());
   return out;
 }
 
-// Groups' particles per cluster of the dry walk, in units of the group size. Measured on 2
-// ranks, per gravity call on rank 0: on the giant-impact sample's scene at 2 x 50 000 the dry
-// walk of every group took 52-74 ms (a quarter of the walk's time), of clusters of 8 groups
-// 22-35 ms, of 32 groups 13-15 ms, of 128 groups 7-14 ms, with 510-589, 516-592, 516-592 and
-// 516-593 leaves fetched; at contact in the 1e6 giant impact 32 groups took 257-276 ms and
-// 128 groups 174-180 ms, fetching 3262-3414 leaves either way.
+// Groups' particles per cluster, in units of the group size: a cluster's probe asks each
+// rank whether the walks of its groups may need anything of its subtrees (a superset: the
+// criteria are monotone), and only the groups of the clusters that do send their own probes.
+// Exact group probes alone would cost a probe per group to every rank; clusters alone (the
+// superset) held 0.757 instead of 0.602 of a 48 000-particle cloud's particles on 2 ranks
+// (tests/mpi/gravity.cpp).
 constexpr std::uint32_t cluster_size = 128;
 
 }  // namespace
@@ -268,7 +273,8 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
     for (std::size_t i = 0; i < n; ++i) mask[at + i] = active.empty() || active[i] ? 1 : 0;
     return mask;
   };
-  std::vector<gravity::Probe> probes;
+  std::vector<gravity::Probe> fine, coarse;  // per sink group, per cluster of them
+  std::vector<std::size_t> begins;           // each cluster's first group
   {
     const gravity::TreeWalk w(as.position(), as.column(3), as.h(), cfg, as.previous(),
                               as.grad_h(grad_h));
@@ -277,19 +283,50 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
         w.split_groups(renumbered(mine, [&](std::uint32_t j) { return as.local(j); }));
     std::erase_if(split,
                   [&](const tree::Node& g) { return g.last <= own_at || g.first >= own_at + n; });
-    probes = w.probes(clusters(split, cluster_size * cfg.group_size), active_here(as));
+    const std::vector<std::uint8_t> mask = active_here(as);
+    fine = w.probes(split, mask);
+    coarse = w.probes(clusters(split, cluster_size * cfg.group_size, begins), mask);
     pieces = renumbered(split, [&](std::uint32_t j) { return as.global(j); });
   }
   {
-    const std::vector<std::vector<std::byte>> send(P, probe_bytes(probes));
-    const auto theirs = comm.exchange(send);
-    std::vector<std::vector<std::byte>> out(P);
+    // 2a: the clusters' probes to every rank; each answers which of them reach its subtrees
+    // (open or sum one of its local roots).
     const gravity::WalkTree wt{t.nodes, &t.moments};
+    std::vector<std::uint8_t> watched(t.nodes.size(), 0);
+    for (std::size_t k = 0; k < t.top_count; ++k) watched[k] = t.top_owner[k] == comm.rank();
+    const auto theirs =
+        comm.exchange(std::vector<std::vector<std::byte>>(P, to_bytes<gravity::Probe>(coarse)));
+    std::vector<std::vector<std::byte>> reaching(P);
     for (std::size_t r = 0; r < P; ++r) {
-      if (r == me) continue;
-      const std::vector<gravity::Probe> pr = probes_from(theirs[r]);
-      if (pr.empty()) continue;
-      const std::vector<std::uint8_t> marks = gravity::probe_walks(wt, cfg, lay.previous, pr);
+      if (r == me || theirs[r].empty()) continue;
+      std::vector<std::uint8_t> touched;
+      gravity::probe_walks(wt, cfg, lay.previous, from_bytes<gravity::Probe>(theirs[r]), watched,
+                           &touched);
+      std::vector<std::uint32_t> hits;
+      for (std::size_t q = 0; q < touched.size(); ++q)
+        if (touched[q]) hits.push_back(static_cast<std::uint32_t>(q));
+      reaching[r] = to_bytes<std::uint32_t>(hits);
+    }
+    // 2b: the groups' own probes of those clusters to the ranks they reach, which send the
+    // pieces of their subtrees the groups' walks open.
+    const auto reached = comm.exchange(reaching);
+    std::vector<std::vector<std::byte>> asked(P);
+    for (std::size_t s = 0; s < P; ++s) {
+      std::vector<gravity::Probe> list;
+      for (const std::uint32_t c : from_bytes<std::uint32_t>(reached[s])) {
+        if (c + 1 >= begins.size())
+          throw std::runtime_error("distributed gravity: an answer for a cluster that is none");
+        list.insert(list.end(), fine.begin() + static_cast<std::ptrdiff_t>(begins[c]),
+                    fine.begin() + static_cast<std::ptrdiff_t>(begins[c + 1]));
+      }
+      asked[s] = to_bytes<gravity::Probe>(list);
+    }
+    const auto to_walk = comm.exchange(asked);
+    std::vector<std::vector<std::byte>> out(P);
+    for (std::size_t r = 0; r < P; ++r) {
+      if (r == me || to_walk[r].empty()) continue;
+      const std::vector<std::uint8_t> marks =
+          gravity::probe_walks(wt, cfg, lay.previous, from_bytes<gravity::Probe>(to_walk[r]));
       for (std::uint32_t k = 0; k < t.top_count; ++k)
         if (t.top_owner[k] == comm.rank() && marks[k] != 0 &&
             std::find(sent_whole[r].begin(), sent_whole[r].end(), k) == sent_whole[r].end())
@@ -360,6 +397,8 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
   res.softened_interactions = static_cast<std::uint64_t>(counts[2]);
   res.multipole_interactions = static_cast<std::uint64_t>(counts[3]);
   res.seconds_walk = r.seconds_walk;
+  res.nodes_held = t.nodes.size();
+  res.particles_held = m;
   return res;
 }
 

@@ -1,21 +1,24 @@
 #pragma once
-// Self-gravity over MPI ranks by the tree code, with the serial run's bits (issue 22). Every
-// rank holds the serial octree built collectively (global_octree.hpp) and its node moments
-// (global_moments.hpp); it walks the serial sink groups that hold its particles
-// (gravity/tree_walk.hpp) and fetches from their owners the leaves those walks open. In
-// three rounds:
+// Self-gravity over MPI ranks by the tree code, with the serial run's bits (issue 22), on a
+// locally essential tree: every rank holds the top of the serial octree and its own subtrees
+// (rank_tree.hpp); it walks the serial sink groups that hold its particles
+// (gravity/tree_walk.hpp) and receives from the other ranks the pieces of their subtrees
+// those walks open (essential_tree.hpp). In three rounds:
 //   1. the other ranks' part of a group that straddles a domain boundary (a group is whole
-//      subtrees or merged siblings, so its leaves may lie in two domains): its particles'
-//      supports split it as the serial run does, their old accelerations give its relative
-//      criterion;
-//   2. the leaves the groups' walks open (a dry walk with the same decisions): positions,
-//      masses, smoothing lengths, and with the grad-h terms Omega and rho;
+//      subtrees or merged siblings, so its leaves may lie in two domains), whole: its
+//      particles' supports split it as the serial run does, their old accelerations give its
+//      relative criterion;
+//   2. probes (gravity::Probe) of clusters of the groups to every rank, which answers which
+//      of them reach its subtrees; the groups of those clusters send their own probes there,
+//      and the owner walks them over its subtrees (the walks' own decisions) and sends every
+//      child of a node they open, pruned where they stop, with the particles of the leaves
+//      they read (positions, masses, h, with the grad-h terms Omega and rho);
 //   3. with the grad-h terms, the owners' zeta / Omega of the near leaves among them.
-// Each rank then sums its own active particles; the leaves' particles sit in its arrays in
-// the global order, so every source list is the serial one, and the potential energy is an
-// exact sum. What a rank receives is the leaves its walks open and nothing else, but every
-// rank still holds the whole node array (O(N / 16) nodes): pruning it to a locally essential
-// tree is the next step.
+// Each rank then sums its own active particles over a tree whose visited nodes carry the
+// serial data in the serial child order, so every decision and source list is the serial
+// one, and the potential energy is an exact sum. A rank holds its share of the nodes and
+// particles, the top, and of the others' exactly what its walks test and read
+// (tests/mpi/gravity.cpp counts it); a walk that would open a pruned node stops loudly.
 #include <cstdint>
 #include <span>
 
