@@ -80,6 +80,10 @@ void print_run_summary(const std::string& program, const RunSummary& s, const Ph
                  program.c_str(), gravity->seconds_tree, gravity->seconds_grad_h,
                  gravity->seconds_walk, gravity->particle_interactions * per_call,
                  gravity->multipole_interactions * per_call);
+    if (gravity->nodes_held > 0)
+      std::fprintf(stderr, "%s: gravity tree: a walk held up to %.0f nodes and %.0f particles%s\n",
+                   program.c_str(), gravity->nodes_held, gravity->particles_held,
+                   gravity->over_ranks ? " on one rank (its locally essential tree)" : "");
   }
   if (!s.particles_per_bin.empty()) {
     std::string bins;

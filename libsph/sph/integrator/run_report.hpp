@@ -44,6 +44,10 @@ struct GravityTotals {
   double seconds_walk = 0;    ///< walk and sums
   double particle_interactions = 0, multipole_interactions = 0;
   long calls = 0;
+  /// The most tree nodes and particles one walk held (tree code; over MPI ranks the largest
+  /// rank's locally essential tree, `over_ranks`).
+  double nodes_held = 0, particles_held = 0;
+  bool over_ranks = false;
 };
 
 /// One progress line on standard error; `updates`: the particle-updates of this run so far.

@@ -240,9 +240,16 @@ class Simulation {
       for (int b = 0; b <= max_bin; ++b)
         s.bin_seconds.push_back(bins_.timeline().step(static_cast<TimeBin>(b)));
     }
+    GravityTotals gravity = recipe_.gravity_totals();
+    if (comm_.distributed()) {
+      std::array<double, 2> held{gravity.nodes_held, gravity.particles_held};
+      comm_.max(held);
+      gravity.nodes_held = held[0];
+      gravity.particles_held = held[1];
+      gravity.over_ranks = true;
+    }
     if (progress())
-      print_run_summary(options_.program, s, timer_,
-                        scene_.self_gravity ? &recipe_.gravity_totals() : nullptr);
+      print_run_summary(options_.program, s, timer_, scene_.self_gravity ? &gravity : nullptr);
     return s;
   }
 

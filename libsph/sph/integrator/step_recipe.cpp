@@ -399,6 +399,10 @@ void StepRecipe::gravity(Particles& p, bool relative) {
   gravity_totals_.particle_interactions += static_cast<double>(r.particle_interactions);
   gravity_totals_.multipole_interactions += static_cast<double>(r.multipole_interactions);
   ++gravity_totals_.calls;
+  gravity_totals_.nodes_held =
+      std::max(gravity_totals_.nodes_held, static_cast<double>(r.nodes_held));
+  gravity_totals_.particles_held =
+      std::max(gravity_totals_.particles_held, static_cast<double>(r.particles_held));
 }
 
 std::size_t StepRecipe::structure_bytes() const {
