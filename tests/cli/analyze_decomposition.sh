@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # analyze decomposition (issue 22): the decomposition of a snapshot for P virtual ranks. One
 # rank has no halo; no rank holds more than the cap (1.5x the mean particles) and the cost is
-# balanced within 10% up to 4 ranks; a body cut in P pieces has halos; JSON has the same rows;
+# balanced within 10% up to 4 ranks; a body cut in P pieces has halos, and each rank's gravity
+# tree (its locally essential tree) holds its share and less than the whole; JSON has the same rows;
 # bad input names the option.
 set -euo pipefail
 : "${ICGEN:?}" "${ANALYZE:?}" "${PYTHON:?}"
@@ -26,11 +27,14 @@ for r in rows[1:]:
     assert float(r["particles_max_over_mean"]) <= 1.5, r
     assert float(r["cost_max_over_mean"]) <= 1.1 or int(r["ranks"]) == 16, r
     assert int(r["halo_max"]) > 0, r  # one body cut in P pieces has halos
+    # A rank's gravity tree holds its share and less than the whole.
+    assert int(r["particles_max"]) <= int(r["let_particles_max"]) < 3000, r
+assert int(one["let_particles_max"]) == 3000, one
 j = json.load(open(sys.argv[2]))
 assert [r["ranks"] for r in j["rows"]] == [1, 2, 3, 4, 16], j
 assert j["rows"][3]["halo_max"] == int(rows[3]["halo_max"]), (j["rows"][3], rows[3])
 PY
-for bad in "--ranks 0" "--ranks two" "--bucket 0" "--reach 0.5" "--cost bogus"; do
+for bad in "--ranks 0" "--ranks two" "--bucket 0" "--reach 0.5" "--cost bogus" "--opening-angle 0"; do
   status=0
   "$ANALYZE" decomposition body.h5 $bad > /dev/null 2> err.txt || status=$?
   [ "$status" -eq 2 ] || fail "'$bad' exited $status"

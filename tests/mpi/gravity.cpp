@@ -16,7 +16,9 @@
 #include "sph/core/sfc.hpp"
 #include "sph/gravity/tree_walk.hpp"
 #include "sph/parallel/communicator.hpp"
+#include "sph/parallel/decomposition_report.hpp"
 #include "sph/parallel/distributed_gravity.hpp"
+#include "sph/parallel/essential_size.hpp"
 #include "sph/parallel/migration.hpp"
 #include "support/mpi_decomposed.hpp"
 #include "support/particle_cloud.hpp"
@@ -277,35 +279,41 @@ TEST(DistributedGravity, EachRankHoldsWhatItsWalksReadAndNothingElse) {
   const std::vector<std::uint8_t> marks = gravity::probe_walks(
       gravity::WalkTree{t.nodes(), &mo}, c.config, true, walk.probes(groups, {}));
   const auto& nodes = t.nodes();
-  std::vector<std::int64_t> parent(nodes.size(), -1);
-  for (std::size_t k = 0; k < nodes.size(); ++k)
-    for (std::uint32_t ch = nodes[k].child; ch < nodes[k].child + nodes[k].nchild; ++ch)
-      parent[ch] = static_cast<std::int64_t>(k);
-  const auto counts = world().gather_all(std::vector<std::int64_t>{static_cast<std::int64_t>(n)});
-  std::vector<std::size_t> offsets{0};
-  for (const std::int64_t k : counts)
-    offsets.push_back(offsets.back() + static_cast<std::size_t>(k));
-  auto spans = [&](const tree::Node& nd) {
-    const auto at = std::upper_bound(offsets.begin(), offsets.end(), nd.first);
-    return nd.last > *at;
-  };
-  std::size_t need_nodes = 0, need_particles = n;
-  for (std::size_t k = 0; k < nodes.size(); ++k) {
-    const tree::Node& nd = nodes[k];
-    const bool own = nd.first >= first && nd.last <= first + n;
-    const std::int64_t up = parent[k];
-    const bool top = spans(nd) || (up >= 0 && spans(nodes[static_cast<std::size_t>(up)]));
-    const bool tested = up >= 0 && (marks[static_cast<std::size_t>(up)] & gravity::probe_opened);
-    need_nodes += own || top || tested || k == 0;
-    if (!own && nd.leaf() && (marks[k] & (gravity::probe_summed | gravity::probe_near)))
-      need_particles += nd.count();
-  }
-  EXPECT_EQ(got.result.nodes_held, need_nodes);
-  EXPECT_EQ(got.result.particles_held, need_particles);
+  std::vector<std::int64_t> offsets{0};
+  for (const std::int64_t k :
+       world().gather_all(std::vector<std::int64_t>{static_cast<std::int64_t>(n)}))
+    offsets.push_back(offsets.back() + k);
+  const EssentialSize need = essential_size(nodes, marks, offsets, world().rank());
+  EXPECT_EQ(got.result.nodes_held, need.nodes);
+  EXPECT_EQ(got.result.particles_held, need.particles);
   if (world().root())
     std::printf("%d ranks: rank 0 holds %.3f of the nodes, %.3f of the particles\n", world().size(),
                 static_cast<double>(got.result.nodes_held) / static_cast<double>(nodes.size()),
                 static_cast<double>(got.result.particles_held) / static_cast<double>(all.size()));
+}
+
+// The decomposition report's essential trees for P virtual ranks (analyze decomposition) are
+// what a run on P ranks holds: the same cloud, split by particle count, the geometric
+// criterion without grad-h terms.
+TEST(DistributedGravity, TheDecompositionReportCountsTheRunsEssentialTrees) {
+  const Particles all = gravity_cloud(20000, 5);
+  const BoundingBox box = bounding_box(all.vec(Field::position));
+  const test::Decomposed d = test::decomposed_share(all, box, 64, world());
+  Case c = cases()[0];
+  c.grad_h = c.relative = false;
+  const Outcome got = distributed(d, c);
+  DecompositionOptions options;
+  options.gravity_config = c.config;
+  const std::vector<std::int64_t> unit(all.size(), 1);
+  const std::vector<double> support(all.size(), 0.0);
+  const std::vector<int> ranks{world().size()};
+  const DecompositionReport report = decomposition_report(all, support, unit, ranks, options);
+  ASSERT_EQ(report.rows.size(), 1u);
+  std::array<double, 2> held{static_cast<double>(got.result.nodes_held),
+                             static_cast<double>(got.result.particles_held)};
+  world().max(held);
+  EXPECT_EQ(report.rows[0].let_nodes_max, static_cast<std::int64_t>(held[0]));
+  EXPECT_EQ(report.rows[0].let_particles_max, static_cast<std::int64_t>(held[1]));
 }
 
 }  // namespace

@@ -192,6 +192,11 @@ TEST(DecompositionReport, NeighbourCostsAreBruteForceCounts) {
   EXPECT_EQ(report.rows[0].halo_max, 0);
   EXPECT_GT(report.rows[1].halo_max, 0);
   EXPECT_LE(report.rows[1].cost_ratio, 1.1);
+  // The essential tree of one rank is the whole tree; of three, less, but more than a third.
+  EXPECT_EQ(report.rows[0].let_particles_max, 2000);
+  EXPECT_GT(report.rows[1].let_particles_max, 2000 / 3);
+  EXPECT_LT(report.rows[1].let_particles_max, 2000);
+  EXPECT_LT(report.rows[1].let_nodes_max, report.rows[0].let_nodes_max);
 }
 
 }  // namespace

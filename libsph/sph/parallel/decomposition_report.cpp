@@ -1,12 +1,16 @@
 #include "sph/parallel/decomposition_report.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <numeric>
 #include <sstream>
 #include <utility>
 
 #include "sph/core/format.hpp"
 #include "sph/core/sfc.hpp"
+#include "sph/gravity/moments.hpp"
+#include "sph/gravity/tree_walk.hpp"
+#include "sph/parallel/essential_size.hpp"
 #include "sph/parallel/halos.hpp"
 #include "sph/parallel/migration.hpp"
 #include "sph/tree/neighbour_search.hpp"
@@ -71,6 +75,26 @@ DecompositionReport decomposition_report(const Particles& p, std::span<const dou
       static_cast<double>(p.bytes_per_particle() + sizeof(std::uint64_t)) +
       static_cast<double>(p.pool_bytes()) / static_cast<double>(std::max<std::size_t>(1, p.size()));
 
+  // The serial tree code's tree, moments and split sink groups, for the essential trees.
+  std::vector<double> sm, sh;
+  std::unique_ptr<gravity::TreeWalk> walk;
+  tree::Octree gtree;
+  gravity::Moments moments;
+  std::vector<tree::Node> groups;
+  if (options.gravity && p.size() > 0) {
+    const auto m = p.real(Field::mass);
+    const auto h = p.real(Field::smoothing_length);
+    for (const std::size_t i : order) {
+      sm.push_back(m[i]);
+      sh.push_back(h[i]);
+    }
+    const ConstVec3Span sorted{sx, sy, sz};
+    walk = std::make_unique<gravity::TreeWalk>(sorted, sm, sh, options.gravity_config);
+    gtree.build(sorted, sorted_keys, walk->reach(), 1.0, options.gravity_config.leaf_size);
+    moments = gravity::node_moments(gtree, sorted, sm);
+    groups = walk->split_groups(tree::group_nodes(gtree, options.gravity_config.group_size));
+  }
+
   DecompositionReport report;
   report.particles = p.size();
   report.leaves = tree.leaf_count();
@@ -89,6 +113,17 @@ DecompositionReport decomposition_report(const Particles& p, std::span<const dou
     row.halo_max = *std::max_element(h.particles.begin(), h.particles.end());
     row.halo_leaves_max = *std::max_element(h.leaves.begin(), h.leaves.end());
     row.halo_bytes_max = static_cast<double>(row.halo_max) * bytes_per_particle;
+    if (walk) {
+      std::vector<std::int64_t> offsets{0};
+      for (const std::int64_t k : b.particles) offsets.push_back(offsets.back() + k);
+      for (const EssentialSize& e :
+           essential_sizes(*walk, gravity::WalkTree{gtree.nodes(), &moments}, groups,
+                           options.gravity_config, false, offsets)) {
+        row.let_nodes_max = std::max(row.let_nodes_max, static_cast<std::int64_t>(e.nodes));
+        row.let_particles_max =
+            std::max(row.let_particles_max, static_cast<std::int64_t>(e.particles));
+      }
+    }
     report.rows.push_back(row);
   }
   return report;
@@ -96,8 +131,9 @@ DecompositionReport decomposition_report(const Particles& p, std::span<const dou
 
 namespace {
 const char* const columns[] = {
-    "ranks",     "particles_max", "particles_max_over_mean", "cost_max_over_mean",
-    "halo_mean", "halo_max",      "halo_leaves_max",         "halo_mb_max"};
+    "ranks",         "particles_max",    "particles_max_over_mean", "cost_max_over_mean",
+    "halo_mean",     "halo_max",         "halo_leaves_max",         "halo_mb_max",
+    "let_nodes_max", "let_particles_max"};
 
 std::vector<std::string> cells(const DecompositionRow& r) {
   return {std::to_string(r.ranks),
@@ -107,7 +143,9 @@ std::vector<std::string> cells(const DecompositionRow& r) {
           format_number(r.halo_mean, 6),
           std::to_string(r.halo_max),
           std::to_string(r.halo_leaves_max),
-          format_number(r.halo_bytes_max / 1e6, 4)};
+          format_number(r.halo_bytes_max / 1e6, 4),
+          std::to_string(r.let_nodes_max),
+          std::to_string(r.let_particles_max)};
 }
 }  // namespace
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sph/core/particles.hpp"
+#include "sph/gravity/gravity.hpp"
 
 namespace sph::parallel {
 
@@ -19,11 +20,17 @@ struct DecompositionOptions {
   double reach = 1.1;              ///< halo reach in units of H (the density loop's margin)
   double particle_cap = 1.5;       ///< most particles per rank over the mean
   std::array<double, 3> period{};  ///< periodic box sides (0: open axis)
+  /// Count each rank's locally essential tree of self-gravity (the tree code with this
+  /// configuration, without old accelerations or grad-h terms); needs masses and h.
+  bool gravity = true;
+  gravity::GravityConfig gravity_config;
 };
 
 /// One rank count's figures: max/mean of particles and cost over the ranks, halo particles
-/// received per rank (mean, max) and the bytes of the largest rank's halo exchange (every
-/// allocated field of the particles, as pack() sends them, and the key).
+/// received per rank (mean, max), the bytes of the largest rank's halo exchange (every
+/// allocated field of the particles, as pack() sends them, and the key), and the most tree
+/// nodes and particles (its own among them) one rank's gravity walk holds
+/// (essential_size.hpp).
 struct DecompositionRow {
   int ranks = 1;
   std::int64_t particles_max = 0;
@@ -31,6 +38,7 @@ struct DecompositionRow {
   double halo_mean = 0;
   std::int64_t halo_max = 0, halo_leaves_max = 0;
   double halo_bytes_max = 0;
+  std::int64_t let_nodes_max = 0, let_particles_max = 0;
 };
 
 struct DecompositionReport {
