@@ -316,4 +316,23 @@ TEST(DistributedGravity, TheDecompositionReportCountsTheRunsEssentialTrees) {
   EXPECT_EQ(report.rows[0].let_particles_max, static_cast<std::int64_t>(held[1]));
 }
 
+// A cloud smaller than the rank count's share of key-tree leaves: some ranks own nothing, and
+// the tree's top is nearly all of it; results stay the serial ones.
+TEST(DistributedGravity, RanksWithoutParticlesChangeNothing) {
+  for (std::size_t n : {1u, 40u, 150u}) {
+    SCOPED_TRACE(std::to_string(n) + " particles");
+    const Particles all = gravity_cloud(n, 9);
+    const BoundingBox box = bounding_box(all.vec(Field::position));
+    const test::Decomposed d = test::decomposed_share(all, box, 64, world());
+    for (const Case& c : cases()) {
+      SCOPED_TRACE(c.name);
+      const Outcome want = serial(all, box, c);
+      const Outcome got = distributed(d, c);
+      EXPECT_EQ(world().sum(static_cast<std::int64_t>(
+                    differing(got, want, first_global(d.particles.size())))),
+                0);
+    }
+  }
+}
+
 }  // namespace

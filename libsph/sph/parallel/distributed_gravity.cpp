@@ -210,8 +210,11 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
   const auto lo = static_cast<std::uint32_t>(t.first_local());
   const auto hi = static_cast<std::uint32_t>(t.first_local() + n);
 
-  const Layout lay{!h.empty(), grad_h.active() && cfg.softening != gravity::SofteningKind::fixed,
-                   !prev.x.empty()};
+  // The columns every rank sends and expects, agreed (a rank without particles has empty
+  // spans for all of them).
+  const Layout lay{comm.any(!h.empty()),
+                   comm.any(grad_h.active()) && cfg.softening != gravity::SofteningKind::fixed,
+                   comm.any(!prev.x.empty())};
   if (!lay.has_h) no_h.assign(n, 0.0);
   std::vector<std::span<const double>> own{x.x, x.y, x.z, mass, lay.has_h ? h : no_h};
   if (lay.grad_h) own.insert(own.end(), {grad_h.omega, grad_h.density});
