@@ -101,7 +101,11 @@ void check(Particles all, std::uint32_t leaf_size) {
     if ((mine || spans) && seen.count(s) == 0) ++missing;
   }
   EXPECT_EQ(missing, 0u);
-  // The top is small: the nodes that span ranks and their children.
+  // The top is exactly the root, the nodes that span ranks and their children, and small.
+  std::size_t top = 1;
+  for (const tree::Node& b : serial.nodes())
+    if (b.count() > 0 && t.owner_of(b.first) != t.owner_of(b.last - 1)) top += b.nchild;
+  EXPECT_EQ(t.top_count, top);
   if (world().size() > 1) {
     EXPECT_GT(pruned, 0u);
     EXPECT_LT(t.top_count, serial.nodes().size() / 4);

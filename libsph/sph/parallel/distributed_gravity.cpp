@@ -158,13 +158,8 @@ std::vector<tree::Node> clusters(std::span<const tree::Node> groups, std::uint32
   for (std::size_t i = 0; i < groups.size(); ++i) {
     const tree::Node& g = groups[i];
     if (!out.empty() && out.back().last == g.first && out.back().count() + g.count() <= most) {
-      tree::Node& c = out.back();
-      for (int k = 0; k < 3; ++k) {
-        c.lo[k] = std::min(c.lo[k], g.lo[k]);
-        c.hi[k] = std::max(c.hi[k], g.hi[k]);
-      }
-      c.h_max = std::max(c.h_max, g.h_max);
-      c.last = g.last;
+      tree::enclose(out.back(), g);
+      out.back().last = g.last;
     } else {
       out.push_back(g);
       begins.push_back(i);
@@ -234,26 +229,22 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
   for (const tree::Node& g : tree::group_nodes(t.nodes, cfg.group_size))
     if (g.last > lo && g.first < hi) mine.push_back(g);
   {
-    std::vector<std::vector<std::byte>> requests(P);
+    std::vector<std::vector<std::uint32_t>> wanted(P);
     for (const tree::Node& g : mine) {
       if (g.first >= lo && g.last <= hi) continue;
       for (std::uint32_t k = 0; k < t.top_count; ++k) {
         const std::int32_t o = t.top_owner[k];
         const tree::Node& nd = t.nodes[k];
-        if (o >= 0 && o != comm.rank() && nd.first >= g.first && nd.last <= g.last) {
-          const std::size_t at = requests[static_cast<std::size_t>(o)].size();
-          requests[static_cast<std::size_t>(o)].resize(at + sizeof k);
-          std::memcpy(requests[static_cast<std::size_t>(o)].data() + at, &k, sizeof k);
-        }
+        if (o >= 0 && o != comm.rank() && nd.first >= g.first && nd.last <= g.last)
+          wanted[static_cast<std::size_t>(o)].push_back(k);
       }
     }
+    std::vector<std::vector<std::byte>> requests(P);
+    for (std::size_t r = 0; r < P; ++r) requests[r] = to_bytes<std::uint32_t>(wanted[r]);
     const auto asked = comm.exchange(requests);
     std::vector<std::vector<std::byte>> pieces(P);
     for (std::size_t r = 0; r < P; ++r) {
-      for (std::size_t at = 0; at + sizeof(std::uint32_t) <= asked[r].size();
-           at += sizeof(std::uint32_t)) {
-        std::uint32_t k = 0;
-        std::memcpy(&k, asked[r].data() + at, sizeof k);
+      for (const std::uint32_t k : from_bytes<std::uint32_t>(asked[r])) {
         if (k >= t.top_count || t.top_owner[k] != comm.rank())
           throw std::runtime_error("distributed gravity: a request for a node not owned here");
         pack_subtree(t, k, {}, own, pieces[r], near_sent[r]);

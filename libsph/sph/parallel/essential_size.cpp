@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "sph/parallel/rank_tree.hpp"
+
 namespace sph::parallel {
 
 EssentialSize essential_size(std::span<const tree::Node> nodes, std::span<const std::uint8_t> marks,
@@ -11,11 +13,6 @@ EssentialSize essential_size(std::span<const tree::Node> nodes, std::span<const 
   const auto first = static_cast<std::uint64_t>(offsets[static_cast<std::size_t>(rank)]);
   const auto last = static_cast<std::uint64_t>(offsets[static_cast<std::size_t>(rank) + 1]);
   out.particles = last - first;
-  auto spans = [&](const tree::Node& nd) {
-    const auto at =
-        std::upper_bound(offsets.begin(), offsets.end(), static_cast<std::int64_t>(nd.first));
-    return at != offsets.end() && static_cast<std::int64_t>(nd.last) > *at;
-  };
   // Parents come before their children: a node is held if it is the root, its own, in the
   // top, or a child of a node the walks open.
   std::vector<std::uint8_t> held(nodes.size(), 0);
@@ -27,7 +24,8 @@ EssentialSize essential_size(std::span<const tree::Node> nodes, std::span<const 
     if (held[k]) ++out.nodes;
     if (!own && nd.leaf() && (marks[k] & (gravity::probe_summed | gravity::probe_near)))
       out.particles += nd.count();
-    const bool open_children = spans(nd) || (marks[k] & gravity::probe_opened);
+    const bool open_children =
+        spans_ranks(offsets, nd.first, nd.last) || (marks[k] & gravity::probe_opened);
     for (std::uint32_t c = nd.child; c < nd.child + nd.nchild; ++c)
       held[c] = held[c] || open_children;
   }

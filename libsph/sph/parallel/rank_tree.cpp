@@ -54,9 +54,18 @@ void unpack_root(RankTree& t, const std::byte* at) {
 
 }  // namespace
 
-int RankTree::owner_of(std::uint64_t j) const {
+int rank_holding(std::span<const std::int64_t> offsets, std::uint64_t j) {
   const auto it = std::upper_bound(offsets.begin(), offsets.end(), static_cast<std::int64_t>(j));
   return static_cast<int>(it - offsets.begin()) - 1;
+}
+
+bool spans_ranks(std::span<const std::int64_t> offsets, std::uint64_t first, std::uint64_t last) {
+  const auto r = static_cast<std::size_t>(rank_holding(offsets, first));
+  return r + 1 < offsets.size() && static_cast<std::int64_t>(last) > offsets[r + 1];
+}
+
+int RankTree::owner_of(std::uint64_t j) const {
+  return rank_holding(offsets, j);
 }
 
 std::vector<std::uint32_t> RankTree::own_leaves() const {
@@ -85,8 +94,7 @@ RankTree build_rank_tree(std::span<const std::uint64_t> keys, ConstVec3Span posi
   const std::size_t lo = t.first_local(), hi = lo + n_local;
   // The rank holding all of [first, last), or -1.
   auto holder = [&](std::uint32_t first, std::uint32_t last) {
-    const int r = t.owner_of(first);
-    return static_cast<std::int64_t>(last) <= t.offsets[static_cast<std::size_t>(r) + 1] ? r : -1;
+    return spans_ranks(t.offsets, first, last) ? -1 : t.owner_of(first);
   };
   auto append = [&](std::uint32_t first, std::uint32_t last) {
     t.nodes.push_back(tree::Node{{}, {}, 0.0, first, last, 0, 0});

@@ -27,6 +27,11 @@
 
 namespace sph::parallel {
 
+/// The rank holding global index j when rank r holds [offsets[r], offsets[r + 1]).
+int rank_holding(std::span<const std::int64_t> offsets, std::uint64_t j);
+/// Whether the particles [first, last) (not empty) lie on more than one rank.
+bool spans_ranks(std::span<const std::int64_t> offsets, std::uint64_t first, std::uint64_t last);
+
 struct RankTree {
   /// [0, top_count): the top, the same on every rank but for the local roots' children;
   /// [top_count, own_end): this rank's subtrees; later entries: nodes received from owners.

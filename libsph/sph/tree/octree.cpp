@@ -39,6 +39,7 @@ void subdivide(std::vector<Node>& nodes, std::span<const Subdivision> roots,
   // level[k - start] is the key level at which appended node k splits next.
   const std::size_t start = nodes.size();
   std::vector<int> level;
+  level.reserve(nodes.capacity() > start ? nodes.capacity() - start : 0);
   auto split = [&](std::size_t k, int lev) {
     const std::uint32_t first = nodes[k].first - key_offset, last = nodes[k].last - key_offset;
     if (last - first <= leaf_size) return;
@@ -161,11 +162,9 @@ void fit_to_children(std::span<Node> nodes, std::size_t k, bool boxes) {
   for (std::uint32_t ch = nd.child + 1; ch < nd.child + nd.nchild; ++ch) {
     const Node& cn = nodes[ch];
     if (boxes)
-      for (int c = 0; c < 3; ++c) {
-        nd.lo[c] = std::min(nd.lo[c], cn.lo[c]);
-        nd.hi[c] = std::max(nd.hi[c], cn.hi[c]);
-      }
-    nd.h_max = std::max(nd.h_max, cn.h_max);
+      enclose(nd, cn);
+    else
+      nd.h_max = std::max(nd.h_max, cn.h_max);
   }
 }
 
@@ -186,13 +185,7 @@ std::vector<Node> group_nodes(std::span<const Node> nodes, std::uint32_t group_s
     Node g = nodes[a];
     g.last = nodes[b - 1].last;
     g.child = g.nchild = 0;
-    for (std::uint32_t k = a + 1; k < b; ++k) {
-      for (int c = 0; c < 3; ++c) {
-        g.lo[c] = std::min(g.lo[c], nodes[k].lo[c]);
-        g.hi[c] = std::max(g.hi[c], nodes[k].hi[c]);
-      }
-      g.h_max = std::max(g.h_max, nodes[k].h_max);
-    }
+    for (std::uint32_t k = a + 1; k < b; ++k) enclose(g, nodes[k]);
     groups.push_back(g);
   };
   std::vector<std::uint32_t> stack{0};

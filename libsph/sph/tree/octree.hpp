@@ -37,6 +37,15 @@ struct Node {
   static constexpr std::uint32_t pruned_child = 0xffffffffu;
 };
 
+/// Grow `into`'s tight box and largest support to cover `other`'s (min and max: exact).
+inline void enclose(Node& into, const Node& other) {
+  for (int c = 0; c < 3; ++c) {
+    into.lo[c] = std::min(into.lo[c], other.lo[c]);
+    into.hi[c] = std::max(into.hi[c], other.hi[c]);
+  }
+  into.h_max = std::max(into.h_max, other.h_max);
+}
+
 /// Squared gap between the tight boxes of two nodes (0 if they overlap).
 inline double box_gap2(const Node& a, const Node& b) {
   double gap2 = 0;
