@@ -150,8 +150,9 @@ inline void sum_multipoles(double xi, double yi, double zi, const Multipoles& mp
 
 // The walk of one sink group: each node used as a multipole (`multipole(k)`), or opened; an
 // opened leaf goes to `far(node)` when every pair is beyond both supports (Newtonian), else to
-// `near(node)`. The opening criteria are gravity.hpp's; both the sums and the dry walk that
-// lists the leaves to fetch over ranks take their decisions from here.
+// `near(node)`. The opening criteria are gravity.hpp's; both the sums and the probe walks
+// that find what another rank's walks need over ranks (probe_walks) take their decisions
+// from here.
 struct Opening {
   std::span<const tree::Node> nodes;
   const Moments* mo;
