@@ -19,7 +19,6 @@ option(SPH_SANITIZE "Build everything with AddressSanitizer and UndefinedBehavio
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(GSL REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(toml11 REQUIRED)
@@ -40,6 +39,17 @@ if(SPH_WITH_MPI)
   endif()
 endif()
 find_program(SPH_MPIEXEC NAMES mpiexec mpirun)
+# With MPI, the OpenMPI build of HDF5 (libhdf5-openmpi-dev): the ranks write one snapshot
+# together (MPI-IO). It writes serial files as the serial HDF5 does, byte for byte; only this
+# program links HDF5 (the VTK libraries used here do not), so one flavour serves everything.
+if(MPI_CXX_FOUND)
+  set(HDF5_PREFER_PARALLEL TRUE)
+endif()
+find_package(HDF5 REQUIRED COMPONENTS C HL)
+if(MPI_CXX_FOUND AND NOT HDF5_IS_PARALLEL)
+  message(STATUS "HDF5 without MPI-IO: rank 0 gathers and writes the snapshots "
+                 "(install libhdf5-openmpi-dev for collective writes)")
+endif()
 
 set(SPH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

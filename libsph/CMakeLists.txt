@@ -46,6 +46,11 @@ if(MPI_CXX_FOUND)
   # Only sph/parallel/ includes mpi.h; the rest asks sph::parallel::built_with_mpi().
   target_link_libraries(sph PRIVATE MPI::MPI_CXX)
   target_compile_definitions(sph PRIVATE SPH_HAVE_MPI)
+  if(HDF5_IS_PARALLEL)
+    # The parallel hdf5.h includes mpi.h: whoever includes hdf5.h (the io tests) needs MPI's
+    # include path.
+    target_link_libraries(sph PUBLIC MPI::MPI_CXX)
+  endif()
 endif()
 set_target_properties(sph PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

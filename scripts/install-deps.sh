@@ -7,7 +7,7 @@ packages=(
   libeigen3-dev libcgal-dev libhdf5-dev libgsl-dev libvtk9-dev
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
   libtoml11-dev libcli11-dev
-  libopenmpi-dev openmpi-bin
+  libopenmpi-dev openmpi-bin libhdf5-openmpi-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-h5py python3-numpy python3-matplotlib
 )

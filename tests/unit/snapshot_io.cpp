@@ -17,6 +17,7 @@
 #include "sph/eos/material_ids.hpp"
 #include "sph/io/atomic_file.hpp"
 #include "sph/io/snapshot.hpp"
+#include "sph/io/streams.hpp"
 #include "support/particles_fixture.hpp"
 #include "support/temp_dir.hpp"
 
@@ -356,6 +357,39 @@ TEST(SnapshotBadInput, FailedWriteKeepsExistingOutput) {
   EXPECT_EQ(dir.entries(), 1u);
 }
 
+// A number type HDF5 would convert bit by bit (an integer using 20 of its 32 bits, as a
+// damaged type message reads) is refused before any read: HDF5 1.10's bitwise conversion
+// overran its stack on a fuzzed file (tests/unit/fuzz_readers.cpp).
+TEST(SnapshotBadInput, UnusualNumberTypesAreRefused) {
+  test::TempDir dir;
+  write_snapshot(dir.file("snap.h5"), sample_snapshot(50));
+  {
+    hid_t f = H5Fopen(dir.file("snap.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    ASSERT_GE(H5Ldelete(f, "/PartType0/Masses", H5P_DEFAULT), 0);
+    hid_t type = H5Tcopy(H5T_STD_I32LE);
+    H5Tset_precision(type, 20);
+    const hsize_t n = 50;
+    hid_t space = H5Screate_simple(1, &n, nullptr);
+    hid_t d =
+        H5Dcreate2(f, "/PartType0/Masses", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const std::vector<int> ones(n, 1);
+    ASSERT_GE(H5Dwrite(d, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, ones.data()), 0);
+    H5Dclose(d);
+    H5Sclose(space);
+    H5Tclose(type);
+    H5Fclose(f);
+  }
+  try {
+    read_snapshot(dir.file("snap.h5"));
+    FAIL() << "an integer of 20 bits was read";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("Masses"), std::string::npos) << what;
+    EXPECT_NE(what.find("unusual number type"), std::string::npos) << what;
+  }
+}
+
 // ---- pools: the flaw thresholds (FieldKind::pool) ---------------------------------------
 
 constexpr Field pool_field = Field::activation_thresholds;
@@ -377,6 +411,22 @@ Snapshot flawed_snapshot(std::size_t n = 20) {
   }
   p.assign_pool(pool_field, std::move(pool));
   return s;
+}
+
+// A file written in pieces (the MPI-IO writer's calls under 2 GB, here of 1 kB: several per
+// vector dataset) is the file written in one call, byte for byte; and the in-memory image is
+// the file. tests/mpi/snapshot_files.cpp divides the rows over ranks too.
+TEST(SnapshotIO, PiecesAndImagesGiveTheFilesBytes) {
+  test::TempDir dir;
+  const Snapshot s = flawed_snapshot(500);
+  write_snapshot(dir.file("whole.h5"), s);
+  FilePart part = whole_file(s.particles);
+  part.piece_bytes = 1000;
+  write_snapshot_part(dir.file("pieces.h5"), "pieces.h5", s, part);
+  const std::string whole = read_file(dir.file("whole.h5"));
+  EXPECT_EQ(whole, read_file(dir.file("pieces.h5")));
+  EXPECT_EQ(whole, snapshot_to_bytes(s));
+  expect_identical(s, read_snapshot(dir.file("pieces.h5")));
 }
 
 std::vector<double> thresholds_of(const Particles& p, std::size_t i) {

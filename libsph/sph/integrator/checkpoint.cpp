@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "sph/core/error.hpp"
+#include "sph/parallel/snapshot_output.hpp"
 
 namespace sph::integrator {
 namespace {
@@ -59,10 +60,11 @@ void parse(const std::string& text, int& x) {
 }  // namespace
 
 void write_particles(const std::string& path, io::Snapshot frame, Particles& p,
-                     const std::vector<Field>& extra, const std::vector<Field>& excluded) {
+                     const std::vector<Field>& extra, const std::vector<Field>& excluded,
+                     const parallel::Communicator& comm) {
   frame.particles = std::move(p);
   try {
-    io::write_snapshot(path, frame, extra, excluded);
+    parallel::write_snapshot(path, frame, comm, extra, excluded);
   } catch (...) {
     p = std::move(frame.particles);
     throw;
@@ -71,7 +73,8 @@ void write_particles(const std::string& path, io::Snapshot frame, Particles& p,
 }
 
 void write_checkpoint(const std::string& path, const io::SnapshotHeader& header,
-                      Parameters parameters, const RunState& state, Particles& p) {
+                      Parameters parameters, const RunState& state, Particles& p,
+                      const parallel::Communicator& comm) {
   io::Snapshot frame;
   frame.header = header;
   frame.header.time = state.time;
@@ -80,7 +83,7 @@ void write_checkpoint(const std::string& path, const io::SnapshotHeader& header,
     frame.parameters.emplace_back(key_of(name), text_of(value));
   });
   const std::vector<Field> all = p.fields();
-  write_particles(path, std::move(frame), p, all, {});
+  write_particles(path, std::move(frame), p, all, {}, comm);
 }
 
 RunState read_run_state(const Parameters& parameters, const std::string& where) {

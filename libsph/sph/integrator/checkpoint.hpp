@@ -10,6 +10,7 @@
 #include "sph/core/particles.hpp"
 #include "sph/integrator/diagnostics.hpp"
 #include "sph/io/snapshot.hpp"
+#include "sph/parallel/communicator.hpp"
 
 namespace sph::integrator {
 
@@ -30,15 +31,19 @@ using Parameters = std::vector<std::pair<std::string, std::string>>;
 
 /// Writes `path` (atomically, as every snapshot): `header` at state.time, `parameters` plus the
 /// run state, and every allocated field of `p` (moved out and back; unchanged on return).
+/// Over ranks, `p` is this rank's share and the ranks write one file together.
 void write_checkpoint(const std::string& path, const io::SnapshotHeader& header,
-                      Parameters parameters, const RunState& state, Particles& p);
+                      Parameters parameters, const RunState& state, Particles& p,
+                      const parallel::Communicator& comm = parallel::Communicator{});
 
 /// The run state recorded in a checkpoint's parameters; InputError naming `where` and the
 /// missing key if one is absent.
 RunState read_run_state(const Parameters& parameters, const std::string& where);
 
-/// Writes a snapshot of `p` (moved out and back; unchanged on return, also on failure).
+/// Writes a snapshot of `p` (moved out and back; unchanged on return, also on failure); over
+/// ranks, of every rank's share, into one file (parallel::write_snapshot).
 void write_particles(const std::string& path, io::Snapshot frame, Particles& p,
-                     const std::vector<Field>& extra, const std::vector<Field>& excluded);
+                     const std::vector<Field>& extra, const std::vector<Field>& excluded,
+                     const parallel::Communicator& comm = parallel::Communicator{});
 
 }  // namespace sph::integrator

@@ -698,29 +698,22 @@ class Simulation {
     if (scene_.self_gravity && !scene_.self_gravity->write_potential)
       excluded.push_back(Field::potential);
     const std::string target = snapshot_path(snapshot_index_++);
-    if (comm_.distributed()) {
-      // Rank 0 writes the ranks' particles in rank order: the global (key, ID) order, the
-      // serial run's (collective HDF5 writes come later); a run in memory hands them to its
-      // caller there (the other ranks' callers get nothing).
-      Particles all = parallel::gather_to_root(p_, comm_);
-      if (comm_.root() && options_.on_output) {
+    if (comm_.distributed() && options_.on_output) {
+      // A run in memory hands the particles to its caller on rank 0 (the other ranks' callers
+      // get nothing), in rank order: the global (key, ID) order, the serial run's.
+      const Particles all = parallel::gather_to_root(p_, comm_);
+      if (comm_.root()) {
         frame.particles = io::written_fields(all, excluded);
         options_.on_output(frame);
         frame.particles = Particles{};
       }
-      if (comm_.root() && !in_memory())
-        write_particles(target, std::move(frame), all, {}, excluded);
-      ++snapshots_written_;
-      return target;
-    }
-    if (options_.on_output) {
+    } else if (options_.on_output) {
       frame.particles = io::written_fields(p_, excluded);
       options_.on_output(frame);
       frame.particles = Particles{};
     }
-    if (!in_memory()) {
-      write_particles(target, std::move(frame), p_, {}, excluded);
-    }
+    // Over ranks every rank writes its rows of the one file (parallel/snapshot_output.hpp).
+    if (!in_memory()) write_particles(target, std::move(frame), p_, {}, excluded, comm_);
     ++snapshots_written_;
     return target;
   }
@@ -755,15 +748,8 @@ class Simulation {
       r.bins_t_end = bins_.timeline().t_end();
       r.bins_now = bins_.now();
     }
-    if (comm_.distributed()) {
-      Particles all = parallel::gather_to_root(p_, comm_);
-      if (comm_.root())
-        integrator::write_checkpoint(scene_.run.output_dir + "/checkpoint.h5", header_,
-                                     run_parameters(), r, all);
-      return;
-    }
     integrator::write_checkpoint(scene_.run.output_dir + "/checkpoint.h5", header_,
-                                 run_parameters(), r, p_);
+                                 run_parameters(), r, p_, comm_);
   }
 
   void track_drift(const Conserved& now) {

@@ -14,8 +14,6 @@
 #include "sph/core/constants.hpp"
 #include "sph/core/error.hpp"
 #include "sph/core/format.hpp"
-#include "sph/io/atomic_file.hpp"
-#include "sph/io/disk_space.hpp"
 #include "sph/io/hdf5_handle.hpp"
 #include "sph/io/streams.hpp"
 
@@ -24,234 +22,7 @@ using detail::Handle;
 
 namespace {
 
-constexpr int gadget_types = 6;  // Gadget-2 particle types; SWIFT accepts 6-element arrays
-const char* const particle_group = "/PartType0";
-
-// ---- writing helpers --------------------------------------------------------------------
-
-void write_attribute(hid_t loc, const char* name, hid_t mem_type, const void* data, hsize_t count) {
-  Handle space = detail::dataspace_handle(count == 1 ? H5Screate(H5S_SCALAR)
-                                                     : H5Screate_simple(1, &count, nullptr));
-  hid_t file_type = mem_type == H5T_NATIVE_DOUBLE  ? H5T_IEEE_F64LE
-                    : mem_type == H5T_NATIVE_FLOAT ? H5T_IEEE_F32LE
-                    : mem_type == H5T_NATIVE_INT   ? H5T_STD_I32LE
-                    : mem_type == H5T_NATIVE_LLONG ? H5T_STD_I64LE
-                    : mem_type == H5T_NATIVE_UINT  ? H5T_STD_U32LE
-                                                   : mem_type;
-  Handle attr =
-      detail::attribute_handle(H5Acreate2(loc, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT));
-  if (!attr.valid() || H5Awrite(attr, mem_type, data) < 0)
-    throw std::runtime_error(std::string("HDF5: cannot write attribute ") + name);
-}
-
-void write_double(hid_t loc, const char* name, double v) {
-  write_attribute(loc, name, H5T_NATIVE_DOUBLE, &v, 1);
-}
-void write_float(hid_t loc, const char* name, float v) {
-  write_attribute(loc, name, H5T_NATIVE_FLOAT, &v, 1);
-}
-void write_int(hid_t loc, const char* name, int v) {
-  write_attribute(loc, name, H5T_NATIVE_INT, &v, 1);
-}
-
-void write_string(hid_t loc, const char* name, const std::string& value) {
-  Handle type = detail::type_handle(H5Tcopy(H5T_C_S1));
-  H5Tset_size(type, std::max<std::size_t>(1, value.size()));
-  H5Tset_strpad(type, H5T_STR_NULLPAD);
-  Handle space = detail::dataspace_handle(H5Screate(H5S_SCALAR));
-  Handle attr =
-      detail::attribute_handle(H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT));
-  std::string padded = value.empty() ? std::string(1, '\0') : value;
-  if (!attr.valid() || H5Awrite(attr, type, padded.data()) < 0)
-    throw std::runtime_error(std::string("HDF5: cannot write attribute ") + name);
-}
-
-// Object creation without HDF5's default modification times in the object headers: the same
-// snapshot then always gives the same bytes (a resumed run's files match the uninterrupted
-// run's; a comparison of two writes a second apart does not see the clock).
-Handle untimed_creation(hid_t plist_class) {
-  Handle plist = detail::plist_handle(H5Pcreate(plist_class));
-  if (!plist.valid() || H5Pset_obj_track_times(plist, false) < 0)
-    throw std::runtime_error("HDF5: cannot make an object creation property list");
-  return plist;
-}
-
-Handle make_group(hid_t loc, const char* name) {
-  const Handle gcpl = untimed_creation(H5P_GROUP_CREATE);
-  Handle g = detail::group_handle(H5Gcreate2(loc, name, H5P_DEFAULT, gcpl, H5P_DEFAULT));
-  if (!g.valid()) throw std::runtime_error(std::string("HDF5: cannot create group ") + name);
-  return g;
-}
-
-// SWIFT's unit expression, e.g. "[ g cm^-3 ]", for a field written in SI.
-std::string unit_expression(const Dimension& d) {
-  std::ostringstream s;
-  auto term = [&](const char* unit, double e) {
-    if (e == 0) return;
-    s << ' ' << unit;
-    if (e != 1) s << '^' << e;
-  };
-  term("g", d.mass);
-  term("cm", d.length);
-  term("s", d.time);
-  term("K", d.temperature);
-  const std::string body = s.str();
-  return body.empty() ? "[ - ]" : "[" + body + " ]";
-}
-
-double si_to_cgs(const Dimension& d) {
-  return std::pow(units::si_mass_in_cgs, d.mass) * std::pow(units::si_length_in_cgs, d.length) *
-         std::pow(units::si_time_in_cgs, d.time) *
-         std::pow(units::si_temperature_in_cgs, d.temperature);
-}
-
-void write_field(hid_t group, const Particles& p, Field f) {
-  const FieldInfo& fi = info(f);
-  const hsize_t n = p.size();
-  const std::string name(fi.swift_name);
-  const Handle dcpl = untimed_creation(H5P_DATASET_CREATE);
-  Handle dataset;
-  auto create_and_write = [&](hid_t file_type, hid_t space, hid_t memory_type, const void* data) {
-    dataset = detail::dataset_handle(
-        H5Dcreate2(group, name.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT));
-    if (!dataset.valid() || H5Dwrite(dataset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-      throw std::runtime_error("HDF5: cannot write dataset " + name);
-  };
-  const int comps = component_count(fi.kind);
-  if (fi.kind == FieldKind::pool) {  // a 1D dataset of its own length (SWIFT's strength layout)
-    const auto values = p.pool(f);
-    hsize_t dims[1] = {values.size()};
-    Handle space = detail::dataspace_handle(H5Screate_simple(1, dims, nullptr));
-    const double nothing = 0;  // a buffer for an empty pool
-    create_and_write(H5T_IEEE_F64LE, space, H5T_NATIVE_DOUBLE,
-                     values.empty() ? &nothing : values.data());
-  } else if (comps > 1) {  // vectors (N, 3) and symmetric tensors (N, 6), as SWIFT writes them
-    hsize_t dims[2] = {n, static_cast<hsize_t>(comps)};
-    Handle space = detail::dataspace_handle(H5Screate_simple(2, dims, nullptr));
-    std::vector<double> buffer(static_cast<std::size_t>(comps) * n);
-    for (int c = 0; c < comps; ++c) {
-      const auto v = p.component(f, c);
-      for (std::size_t i = 0; i < n; ++i) buffer[static_cast<std::size_t>(comps) * i + c] = v[i];
-    }
-    create_and_write(H5T_IEEE_F64LE, space, H5T_NATIVE_DOUBLE, buffer.data());
-  } else {
-    hsize_t dims[1] = {n};
-    Handle space = detail::dataspace_handle(H5Screate_simple(1, dims, nullptr));
-    if (fi.kind == FieldKind::real) {
-      create_and_write(H5T_IEEE_F64LE, space, H5T_NATIVE_DOUBLE, p.real(f).data());
-    } else if (f == Field::material_id) {
-      // SWIFT stores MaterialIDs as 32-bit int and ParticleIDs as 64-bit integers.
-      const auto values = p.integer(f);
-      std::vector<int> narrow(values.begin(), values.end());
-      create_and_write(H5T_STD_I32LE, space, H5T_NATIVE_INT, narrow.data());
-    } else {
-      create_and_write(H5T_STD_I64LE, space, H5T_NATIVE_INT64, p.integer(f).data());
-    }
-  }
-  // SWIFT's per-dataset unit metadata (swiftsim io_write_attribute_* in common_io.c).
-  const double factor = si_to_cgs(fi.dimension);
-  write_double(dataset, "Conversion factor to CGS (not including cosmological corrections)",
-               factor);
-  write_double(dataset, "Conversion factor to physical CGS (including cosmological corrections)",
-               factor);
-  write_float(dataset, "U_M exponent", static_cast<float>(fi.dimension.mass));
-  write_float(dataset, "U_L exponent", static_cast<float>(fi.dimension.length));
-  write_float(dataset, "U_t exponent", static_cast<float>(fi.dimension.time));
-  write_float(dataset, "U_I exponent", 0.0f);
-  write_float(dataset, "U_T exponent", static_cast<float>(fi.dimension.temperature));
-  write_float(dataset, "a-scale exponent", 0.0f);
-  write_float(dataset, "h-scale exponent", 0.0f);
-  write_string(dataset, "Expression for physical CGS units", unit_expression(fi.dimension));
-  write_string(dataset, "Description", std::string(fi.description));
-}
-
-/// Whether field f is among the fields written: snapshots' fields and `extra`, less `excluded`.
-bool listed_for_writing(Field f, const std::vector<Field>& extra,
-                        const std::vector<Field>& excluded) {
-  auto listed = [f](const std::vector<Field>& list) {
-    return std::find(list.begin(), list.end(), f) != list.end();
-  };
-  return (info(f).written || listed(extra)) && !listed(excluded);
-}
-
-/// The pool field that `f` indexes (first or count), if any.
-std::optional<Field> pool_indexed_by(Field f) {
-  for (const auto& fi : all_fields())
-    if (fi.kind == FieldKind::pool) {
-      const PoolIndex ix = pool_index_of(fi.field);
-      if (ix.first == f || ix.count == f) return fi.field;
-    }
-  return std::nullopt;
-}
-
-/// Whether a file of particles `p` carries field f (write_contents, estimated_file_bytes and
-/// written_fields agree through this): an allocated field listed for writing, except that a
-/// pool and its two index fields are written together or not at all (a reader needs all
-/// three: NumFlaws without ActivationThresholds is refused).
-bool writes_field(const Particles& p, Field f, const std::vector<Field>& extra,
-                  const std::vector<Field>& excluded) {
-  auto listed = [&](Field g) { return p.has(g) && listed_for_writing(g, extra, excluded); };
-  if (!listed(f)) return false;
-  const std::optional<Field> pool =
-      info(f).kind == FieldKind::pool ? std::optional<Field>(f) : pool_indexed_by(f);
-  if (!pool) return true;
-  const PoolIndex ix = pool_index_of(*pool);
-  return listed(*pool) && listed(ix.first) && listed(ix.count);
-}
-
-void write_contents(hid_t file, const Snapshot& s, const std::vector<Field>& extra,
-                    const std::vector<Field>& excluded) {
-  const Particles& p = s.particles;
-  {
-    Handle header = make_group(file, "/Header");
-    write_attribute(header, "BoxSize", H5T_NATIVE_DOUBLE, s.header.box_size.data(), 3);
-    long long counts[gadget_types] = {static_cast<long long>(p.size()), 0, 0, 0, 0, 0};
-    long long zeros[gadget_types] = {0, 0, 0, 0, 0, 0};
-    double masses[gadget_types] = {0, 0, 0, 0, 0, 0};
-    write_attribute(header, "NumPart_ThisFile", H5T_NATIVE_LLONG, counts, gadget_types);
-    write_attribute(header, "NumPart_Total", H5T_NATIVE_LLONG, counts, gadget_types);
-    write_attribute(header, "NumPart_Total_HighWord", H5T_NATIVE_LLONG, zeros, gadget_types);
-    write_attribute(header, "MassTable", H5T_NATIVE_DOUBLE, masses, gadget_types);
-    write_double(header, "Time", s.header.time);
-    write_double(header, "Redshift", 0.0);
-    write_int(header, "NumFilesPerSnapshot", 1);
-    write_int(header, "Flag_Entropy_ICs", 0);
-    write_int(header, "Dimension", s.header.dimension);
-  }
-  {
-    Handle units = make_group(file, "/Units");
-    write_double(units, "Unit mass in cgs (U_M)", units::si_mass_in_cgs);
-    write_double(units, "Unit length in cgs (U_L)", units::si_length_in_cgs);
-    write_double(units, "Unit time in cgs (U_t)", units::si_time_in_cgs);
-    write_double(units, "Unit current in cgs (U_I)", units::si_current_in_cgs);
-    write_double(units, "Unit temperature in cgs (U_T)", units::si_temperature_in_cgs);
-  }
-  {
-    Handle runtime = make_group(file, "/RuntimePars");
-    write_int(runtime, "PeriodicBoundariesOn", s.header.periodic ? 1 : 0);
-  }
-  {
-    Handle code = make_group(file, "/Code");
-    write_string(code, "Code", "sph toolchain (libsph)");
-    write_string(code, "Version", SPH_VERSION);
-  }
-  {
-    Handle params = make_group(file, "/Parameters");
-    for (const auto& [key, value] : s.parameters) write_string(params, key.c_str(), value);
-  }
-  Handle group = make_group(file, particle_group);
-  for (Field f : p.fields())
-    if (writes_field(p, f, extra, excluded)) {
-      write_field(group, p, f);
-      // SWIFT reads ICs by the singular names (SmoothingLength, InternalEnergy, Density):
-      // a hard link under that name makes every file a valid SWIFT IC at no cost in space.
-      const FieldInfo& fi = info(f);
-      if (!fi.ic_name.empty() &&
-          H5Lcreate_hard(group, std::string(fi.swift_name).c_str(), group,
-                         std::string(fi.ic_name).c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
-        throw std::runtime_error("HDF5: cannot link " + std::string(fi.ic_name));
-    }
-}
+const char* const particle_group = "/PartType0";  // SWIFT's gas particles
 
 // ---- reading helpers ------------------------------------------------------------------
 
@@ -282,9 +53,42 @@ Handle open_group(hid_t file, const char* path, const std::string& name) {
   return g;
 }
 
+// Whether a file's numeric type is an ordinary one: IEEE binary32/64, or an integer of 1-8
+// bytes using all its bits, in either byte order. HDF5 1.10 converts anything else bit by bit
+// (H5T__bit_get_d), and a damaged type message there overruns its stack (a fuzzed snapshot
+// aborted with "stack smashing detected"): such a type is refused before any read.
+bool ordinary_numeric_type(hid_t type) {
+  switch (H5Tget_class(type)) {
+    case H5T_FLOAT:
+      for (hid_t ieee : {H5T_IEEE_F32LE, H5T_IEEE_F32BE, H5T_IEEE_F64LE, H5T_IEEE_F64BE})
+        if (H5Tequal(type, ieee) > 0) return true;
+      return false;
+    case H5T_INTEGER: {
+      const std::size_t size = H5Tget_size(type);
+      return (size == 1 || size == 2 || size == 4 || size == 8) &&
+             H5Tget_precision(type) == 8 * size && H5Tget_offset(type) == 0;
+    }
+    default:
+      return false;
+  }
+}
+
+/// The class of a dataset's type; InputError unless it is an ordinary number type.
+H5T_class_t require_numeric_type(hid_t type, const std::string& name, const std::string& where) {
+  const H5T_class_t cls = H5Tget_class(type);
+  if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw InputError(name, where + " is not numeric");
+  if (!ordinary_numeric_type(type))
+    throw InputError(name, where +
+                               " has an unusual number type (not IEEE binary32/64 or a "
+                               "whole-byte integer; damaged file?)");
+  return cls;
+}
+
 bool read_double_attribute(hid_t loc, const char* name, std::vector<double>& out) {
   if (H5Aexists(loc, name) <= 0) return false;
   Handle attr = detail::attribute_handle(H5Aopen(loc, name, H5P_DEFAULT));
+  Handle type = detail::type_handle(H5Aget_type(attr));
+  if (!ordinary_numeric_type(type)) return false;
   Handle space = detail::dataspace_handle(H5Aget_space(attr));
   const hssize_t n = H5Sget_simple_extent_npoints(space);
   out.assign(static_cast<std::size_t>(std::max<hssize_t>(n, 0)), 0.0);
@@ -390,8 +194,7 @@ bool read_field(hid_t group, Field f, Particles& p, std::size_t& n, bool& n_know
                                (vector ? "(N, " + std::to_string(comps) + ")" : "(N,)"));
   }
   Handle type = detail::type_handle(H5Dget_type(dataset));
-  const H5T_class_t cls = H5Tget_class(type);
-  if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw InputError(name, where + " is not numeric");
+  const H5T_class_t cls = require_numeric_type(type, name, where);
   // This share's rows of the file's; the file and memory selections of every read below.
   // (Not a structured binding: clang 14 cannot capture one in the lambda below.)
   const std::pair<hsize_t, hsize_t> range = rows.of(dims[0]);
@@ -487,8 +290,7 @@ bool read_pool(hid_t group, Field f, Particles& p, std::size_t n, hsize_t& row_w
                                " particles");
   }
   Handle type = detail::type_handle(H5Dget_type(dataset));
-  const H5T_class_t cls = H5Tget_class(type);
-  if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw InputError(name, where + " is not numeric");
+  require_numeric_type(type, name, where);
   if (rank == 2) row_width = dims[1];
   std::vector<double> values(rank == 2 ? dims[0] * dims[1] : dims[0]);
   if (!values.empty() &&
@@ -701,13 +503,6 @@ void validate_pool(const Particles& p, Field f, const std::string& where) {
 }
 }  // namespace
 
-Particles written_fields(const Particles& particles, const std::vector<Field>& excluded) {
-  Particles out = particles;
-  for (Field f : particles.fields())
-    if (!writes_field(particles, f, {}, excluded)) out.release(f);
-  return out;
-}
-
 void validate_particles(const Particles& p, const std::string& where) {
   const std::size_t n = p.size();
   auto bad_value = [&](Field f, std::size_t i, double value, const char* what) {
@@ -757,22 +552,6 @@ void validate_particles(const Particles& p, const std::string& where) {
   }
 }
 
-std::string snapshot_to_bytes(const Snapshot& snapshot, const std::vector<Field>& extra,
-                              const std::vector<Field>& excluded) {
-  // The "core" driver keeps the file in memory; without a backing store nothing touches disk.
-  Handle fapl = detail::plist_handle(H5Pcreate(H5P_FILE_ACCESS));
-  H5Pset_fapl_core(fapl, 1 << 20, 0);
-  Handle file = detail::file_handle(H5Fcreate("memory.h5", H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
-  if (!file.valid()) throw std::runtime_error("HDF5: cannot create an in-memory file");
-  write_contents(file, snapshot, extra, excluded);
-  H5Fflush(file, H5F_SCOPE_GLOBAL);
-  const ssize_t size = H5Fget_file_image(file, nullptr, 0);
-  if (size <= 0) throw std::runtime_error("HDF5: cannot take the in-memory file image");
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  H5Fget_file_image(file, bytes.data(), bytes.size());
-  return bytes;
-}
-
 Snapshot snapshot_from_bytes(const std::string& bytes, const std::string& name,
                              const ReadOptions& options) {
   check_signature(bytes, name);
@@ -810,46 +589,6 @@ Snapshot read_snapshot(const std::string& path, const ReadOptions& options) {
 std::vector<std::pair<std::string, std::string>> read_parameters(const std::string& path) {
   Handle file = open_for_reading(path);
   return read_parameter_group(file, path);
-}
-
-std::uint64_t estimated_file_bytes(const Particles& p, const std::vector<Field>& extra,
-                                   const std::vector<Field>& excluded) {
-  std::uint64_t bytes = 0;
-  for (Field f : p.fields()) {
-    if (!writes_field(p, f, extra, excluded)) continue;
-    const FieldKind k = info(f).kind;
-    const std::uint64_t values = k == FieldKind::pool      ? p.pool(f).size()
-                                 : k == FieldKind::integer ? p.size()
-                                                           : p.size() * component_count(k);
-    bytes += 8u * values;  // doubles and int64 (MaterialIDs are int32: an upper estimate)
-  }
-  return bytes + bytes / 50 + 65'536;
-}
-
-void write_snapshot(const std::string& path, const Snapshot& snapshot,
-                    const std::vector<Field>& extra, const std::vector<Field>& excluded) {
-  if (is_stream(path)) {
-    write_standard_output(snapshot_to_bytes(snapshot, extra, excluded));
-    return;
-  }
-  AtomicOutput out(path);
-  // The file's size is known before it is written: a disk that cannot hold it is said so now
-  // (HDF5 reports a full disk as a failed dataset write, then crashes at exit; issue 25).
-  require_space(out.temporary_path(), estimated_file_bytes(snapshot.particles, extra, excluded),
-                path);
-  {
-    Handle file = detail::file_handle(
-        H5Fcreate(out.temporary_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
-    if (!file.valid()) throw InputError(path, "cannot create the HDF5 file");
-    try {
-      write_contents(file, snapshot, extra, excluded);
-    } catch (const std::runtime_error& e) {
-      throw InputError(path, std::string(e.what()) + " (" + std::strerror(errno) + ")");
-    }
-    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0)
-      throw InputError(path, std::string("write failed (") + std::strerror(errno) + ")");
-  }
-  out.commit();
 }
 
 kernels::KernelType run_kernel(const Snapshot& snapshot) {

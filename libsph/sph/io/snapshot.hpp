@@ -67,6 +67,10 @@ Snapshot read_snapshot(const std::string& path, const ReadOptions& options = {})
 /// metadata (measured 12-22 kB on 200 to 10 000 particles; 64 kB and 2% are the margin).
 std::uint64_t estimated_file_bytes(const Particles& particles, const std::vector<Field>& extra = {},
                                    const std::vector<Field>& excluded = {});
+/// The datasets' bytes alone, and the estimate from them (for a file several processes write).
+std::uint64_t dataset_bytes(const Particles& particles, const std::vector<Field>& extra = {},
+                            const std::vector<Field>& excluded = {});
+std::uint64_t estimated_file_bytes_for(std::uint64_t dataset_bytes);
 
 /// Only a file's /Parameters (a run's record), without reading its particles.
 std::vector<std::pair<std::string, std::string>> read_parameters(const std::string& path);
@@ -81,6 +85,35 @@ kernels::KernelType run_kernel(const Snapshot& snapshot);
 void write_snapshot(const std::string& path, const Snapshot& snapshot,
                     const std::vector<Field>& extra_fields = {},
                     const std::vector<Field>& excluded_fields = {});
+
+/// The largest piece of a dataset that one write call moves (MPI-IO counts in an int).
+inline constexpr std::uint64_t default_piece_bytes = std::uint64_t{1} << 30;
+
+/// One process's part of a snapshot file that several write together (issue 22): its
+/// particles are rows [first_row, first_row + n) of the file's total_rows, and each pool's
+/// entries start at pools[pool].first of pools[pool].total. `largest_share` and
+/// pools[].largest are the most any process writes (all then make the same write calls).
+struct FilePart {
+  struct Pool {
+    std::uint64_t first = 0, total = 0, largest = 0;
+  };
+  std::uint64_t first_row = 0, total_rows = 0, largest_share = 0;
+  std::array<Pool, field_count> pools{};  ///< indexed by the pool's Field
+  std::uint64_t piece_bytes = default_piece_bytes;
+  /// MPI's world writes the file together (the MPI-IO driver, collective transfers); every
+  /// process calls write_snapshot_part with the same path, header, parameters and fields.
+  bool collective = false;
+};
+/// The part that is the whole file, for one process.
+FilePart whole_file(const Particles& particles);
+/// True if this build's HDF5 has the MPI-IO driver (the OpenMPI build of HDF5).
+bool collective_writes_available();
+/// Write this process's part of a snapshot straight to `file` (no temporary, no rename: the
+/// caller's AtomicOutput does that); `name` is the target named in messages. A file written
+/// in parts is the whole file write_snapshot writes, byte for byte, for any division.
+void write_snapshot_part(const std::string& file, const std::string& name, const Snapshot& local,
+                         const FilePart& part, const std::vector<Field>& extra_fields = {},
+                         const std::vector<Field>& excluded_fields = {});
 
 /// The particles as a snapshot file of them holds them: the fields write_snapshot writes
 /// (FieldInfo::written, less `excluded_fields`), the others released.
