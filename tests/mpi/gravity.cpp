@@ -216,6 +216,32 @@ TEST(DistributedGravity, EqualsTheSerialTreeCodeBitForBit) {
   }
 }
 
+// Direct summation over ranks: every rank sums its sinks over every source in the global
+// order, with the grad-h terms and an active subset, as the serial call does.
+TEST(DistributedGravity, DirectSummationEqualsTheSerialOneBitForBit) {
+  const Particles all = gravity_cloud(1500, 11);
+  const BoundingBox box = bounding_box(std::as_const(all).vec(Field::position));
+  const test::Decomposed d = test::decomposed_share(all, box, 64, world());
+  const std::size_t first = first_global(d.particles.size());
+  gravity::GravityConfig kernel;
+  kernel.mode = gravity::GravityMode::direct;
+  gravity::GravityConfig fixed = kernel;
+  fixed.softening = gravity::SofteningKind::fixed;
+  fixed.epsilon = 0.02;
+  for (const Case& c :
+       {Case{"direct, kernel softening, grad-h terms, active subset", kernel, true, false, 3},
+        Case{"direct, fixed softening", fixed, false, false, 0}}) {
+    SCOPED_TRACE(c.name);
+    const Outcome want = serial(all, box, c);
+    const Outcome got = distributed(d, c);
+    EXPECT_EQ(world().sum(static_cast<std::int64_t>(differing(got, want, first))), 0);
+    EXPECT_EQ(
+        std::memcmp(&got.result.potential_energy, &want.result.potential_energy, sizeof(double)), 0)
+        << got.result.potential_energy << " vs " << want.result.potential_energy;
+    EXPECT_EQ(got.result.particle_interactions, want.result.particle_interactions);
+  }
+}
+
 TEST(DistributedGravity, TheCloudHasStraddlingAndSplitGroups) {
   const HardCloud c = hard_cloud(12000);
   if (world().size() > 1) {

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # sphrun over MPI ranks with self-gravity and solids (issue 22): the same scene on 2-4 ranks
 # gives the serial run's snapshots byte for byte and its diagnostics (every column but the
-# wall-clock ones): the Evrard collapse, N-body scenes, the giant-impact sample's scene, the
-# continuity density, a solid-body impact with strength and fracture (each section says
-# more); [fracture] from a file without flaws is refused in one line. runs.sh has the hydro
-# scenes.
+# wall-clock ones): the Evrard collapse (tree code and direct summation), N-body scenes, the
+# giant-impact sample's scene, the continuity density, a solid-body impact with strength and
+# fracture (each section says more), [fracture] from a file without flaws (drawn at the
+# start). runs.sh has the hydro scenes.
 set -euo pipefail
 : "${ICGEN:?}" "${SPHRUN:?}" "${MPIEXEC:?}" "${SRC_DIR:?}"
 source "$(dirname "${BASH_SOURCE[0]}")/../support/mpi_script.sh"
@@ -27,6 +27,15 @@ done
 for n in 2 4; do
   launch $n "$SPHRUN" "$evrard" --ic evrard.h5 --out evrard_bins_$n --quiet "${evrard_bins[@]}"
   same_run evrard_bins_serial evrard_bins_$n "Evrard with bins and the relative criterion, $n ranks"
+done
+# Direct summation (every rank sums its sinks over all sources in the global order), with
+# kernel softening and its grad-h terms, on a smaller Evrard cloud.
+"$ICGEN" evrard --particles 1000 -o evrard_small.h5 2>/dev/null
+direct=(--set self_gravity.mode=direct --set run.t_end=0.2)
+"$SPHRUN" "$evrard" --ic evrard_small.h5 --out direct_serial --quiet "${direct[@]}"
+for n in 2 3; do
+  launch $n "$SPHRUN" "$evrard" --ic evrard_small.h5 --out direct_$n --quiet "${direct[@]}"
+  same_run direct_serial direct_$n "Evrard with direct summation on $n ranks"
 done
 # Gravity alone (an N-body scene: no SPH halos, gravity fetches what its walks open), with
 # fixed softening, and with kernel softening and time bins.
@@ -96,9 +105,22 @@ with h5py.File(sys.argv[1]) as f:
 assert broken > 20 and stress > 1e8, f"the solid test does not test: {broken} broken, |S| {stress:g}"
 PY
 
-"$ICGEN" body --radius 10 --layer basalt --particles 500 -o plain.h5 2>/dev/null
-status=0
-launch 2 "$SPHRUN" solid.toml --ic plain.h5 --out f > /dev/null 2> err.txt || status=$?
-[ "$status" -ne 0 ] && [ "$(grep -c 'fracture\] from initial conditions without flaws' err.txt)" -eq 1 ] ||
-  fail "fracture without flaws on 2 ranks: exit $status, $(cat err.txt)"
+# [fracture] from a file without flaws: each rank draws every particle's flaws as one process
+# would and keeps its own, so the run is the serial one; the draw is said once.
+"${PYTHON:-/usr/bin/python3}" - rocks.h5 plain.h5 <<'PY'
+import sys, shutil, h5py
+shutil.copy(sys.argv[1], sys.argv[2])
+with h5py.File(sys.argv[2], "r+") as f:
+    for name in ("NumFlaws", "FirstFlawIndices", "ActivationThresholds"):
+        del f["PartType0"][name]
+PY
+"$SPHRUN" solid.toml --ic plain.h5 --out drawn_serial --quiet --set run.t_end=0.5 2> drawn_err.txt
+grep -q "drew [0-9]* for 2300 particles" drawn_err.txt || fail "serial draw: $(cat drawn_err.txt)"
+for n in 2 3; do
+  launch $n "$SPHRUN" solid.toml --ic plain.h5 --out drawn_$n --quiet --set run.t_end=0.5 \
+    2> err.txt
+  same_run drawn_serial drawn_$n "fracture with flaws drawn at the start on $n ranks"
+  [ "$(grep -c 'drew' err.txt)" -eq 1 ] && [ "$(grep 'drew' err.txt)" = "$(cat drawn_err.txt)" ] ||
+    fail "the draw on $n ranks said: $(cat err.txt); one process: $(cat drawn_err.txt)"
+done
 echo "mpi gravity runs: Evrard, N-body, impacts with gravity, strength and fracture over ranks equal the serial runs"

@@ -6,7 +6,8 @@
 # 2-rank run stopped at step 30 resumes on 3 ranks to the uninterrupted run's last snapshot.
 # Numerical trouble on one rank ends all of them with the serial run's message and last
 # snapshot. icgen refuses several ranks, and sphrun what it does not yet run over them, with
-# one line. Gravity, solids and N-body scenes: gravity_runs.sh.
+# one line. The continuity density from a file without densities starts from the serial
+# run's kernel sums. Gravity, solids and N-body scenes: gravity_runs.sh.
 set -euo pipefail
 : "${ICGEN:?}" "${SPHRUN:?}" "${MPIEXEC:?}" "${SRC_DIR:?}"
 source "$(dirname "${BASH_SOURCE[0]}")/../support/mpi_script.sh"
@@ -109,12 +110,17 @@ printf '[run]\nt_end = 0.1\n[hydro]\n[self_gravity]\nmode = "fmm"\n' > gravity.t
 status=0
 launch 2 "$SPHRUN" gravity.toml --ic noh.h5 --out g > /dev/null 2> err.txt || status=$?
 [ "$status" -ne 0 ] &&
-  [ "$(grep -c 'do not support \[self_gravity\] mode other than "tree"' err.txt)" -eq 1 ] ||
+  [ "$(grep -c 'do not support \[self_gravity\] mode = "fmm"' err.txt)" -eq 1 ] ||
   fail "the fmm on 2 ranks: exit $status, $(cat err.txt)"
 [ ! -e g ] || fail "a refused run created its output folder"
-status=0
-launch 2 "$SPHRUN" "$noh" --ic noh.h5 --out c --set hydro.density_estimate=continuity \
-  > /dev/null 2> err.txt || status=$?
-[ "$status" -ne 0 ] && [ "$(grep -c 'continuity.*without densities' err.txt)" -eq 1 ] ||
-  fail "continuity from a file without densities on 2 ranks: exit $status, $(cat err.txt)"
+
+# The continuity density from a file without densities starts from the kernel sums, which
+# over ranks wait for the decomposition and its halos: the serial run's sums.
+"$SPHRUN" "$noh" --ic noh.h5 --out continuity_serial --quiet \
+  --set hydro.density_estimate=continuity
+for n in 2 3; do
+  launch $n "$SPHRUN" "$noh" --ic noh.h5 --out continuity_$n --quiet \
+    --set hydro.density_estimate=continuity
+  same_run continuity_serial continuity_$n "continuity from a file without densities on $n ranks"
+done
 echo "mpi runs: Noh, Sedov and 3D Sod over ranks equal the serial runs; resumed on 3 ranks"

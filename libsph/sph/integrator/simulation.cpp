@@ -61,9 +61,12 @@ class Simulation {
         options_(options),
         p_(std::move(state.particles)),
         time_(state.header.time),
-        recipe_(scene, p_),
+        recipe_(scene, p_, options.initial_is_share ? comm_ : parallel::Communicator{}),
         leapfrog_(recipe_.evolved(), recipe_.boundary(), &recipe_.materials()) {
-    if (comm_.distributed()) start_distributed();
+    if (comm_.distributed())
+      start_distributed();
+    else
+      recipe_.finish_start(p_, comm_);
     header_ = state.header;
     header_.periodic = recipe_.boundary().any_periodic();
     if (scene_.box)
@@ -778,13 +781,8 @@ class Simulation {
       if (unsupported) missing += (missing.empty() ? "" : ", ") + std::string(what);
     };
     refuse(!scene_.hydro && !scene_.self_gravity, "scenes without [hydro] or [self_gravity]");
-    refuse(scene_.self_gravity && scene_.self_gravity->solver.mode != gravity::GravityMode::tree,
-           "[self_gravity] mode other than \"tree\"");
-    refuse(recipe_.flaws_drawn(),
-           "[fracture] from initial conditions without flaws (icgen body --flaws seeds them)");
-    refuse(recipe_.continuity_started_from_sums(),
-           "[hydro] density_estimate = \"continuity\" from initial conditions without "
-           "densities (the kernel sum that starts it needs the whole body)");
+    refuse(scene_.self_gravity && scene_.self_gravity->solver.mode == gravity::GravityMode::fmm,
+           "[self_gravity] mode = \"fmm\" (the tree code and direct summation run over ranks)");
     if (!missing.empty())
       throw InputError(scene_.path, "runs over " + std::to_string(comm_.size()) +
                                         " MPI ranks do not support " + missing +
@@ -801,6 +799,7 @@ class Simulation {
       if (recipe_.boundary().periodic[c]) options.period[c] = recipe_.boundary().length[c];
     domain_.emplace(comm_, options);
     recipe_.set_domain(&*domain_);
+    recipe_.finish_start(p_, comm_);
   }
 
   parallel::Communicator comm_ = parallel::Communicator::world();

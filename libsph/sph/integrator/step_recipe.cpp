@@ -66,7 +66,8 @@ tree::Boundary boundary_of(const scene::Scene& s) {
   return b;
 }
 
-StepRecipe::StepRecipe(const scene::Scene& scene, Particles& p)
+StepRecipe::StepRecipe(const scene::Scene& scene, Particles& p,
+                       const parallel::Communicator& share_of)
     : scene_(scene), boundary_(boundary_of(scene)), search_(boundary_) {
   require(p, base_fields);
   if (!p.has(Field::particle_id)) {
@@ -78,13 +79,15 @@ StepRecipe::StepRecipe(const scene::Scene& scene, Particles& p)
     const bool has_density = p.has(Field::density);
     require(p, physics::hydro_fields);
     materials_ = configure_materials(scene_, p);
-    if (continuity()) start_continuity(p, has_density);
+    if (continuity()) start_continuity(p, has_density, share_of);
   }
   if (scene_.strength) {
     require(p, physics::strength_fields);
     configure_strength(p);
   }
-  if (scene_.fracture) start_fracture(p);
+  // Flaws drawn at the start take the densities the continuity start sums (finish_start).
+  if (scene_.fracture && !continuity_start_pending_) start_fracture(p, share_of);
+  if (continuity_start_pending_ && scene_.fracture) fracture_start_pending_ = true;
   if (scene_.self_gravity) {
     require(p, physics::gravity_fields);
     self_gravity_.emplace(*scene_.self_gravity, scene_.hydro, scene_.run.dimension, p, scene_.path);
@@ -347,8 +350,9 @@ void StepRecipe::distributed_density(Particles& p, long step, double time, Phase
 
 void StepRecipe::density(Particles& p, long step, double time, bool defer_interface) {
   try {
-    density_stats_ = physics::compute_density(p, search_, *scene_.hydro, scene_.run.dimension,
-                                              active_, step_length_, defer_interface);
+    density_stats_ =
+        physics::compute_density(p, search_, density_config_ ? *density_config_ : *scene_.hydro,
+                                 scene_.run.dimension, active_, step_length_, defer_interface);
     density_floors_.omega +=
         static_cast<long>(density_stats_.omega_floored + density_stats_.interface_omega_floored);
     density_floors_.interface += static_cast<long>(density_stats_.interface_floored);
@@ -418,18 +422,51 @@ bool StepRecipe::continuity() const {
 
 // The continuity equation starts from the IC's densities; where the IC has none (or a
 // non-positive one), from the kernel sum at the IC's positions.
-void StepRecipe::start_continuity(Particles& p, bool has_density) {
+// The sums wait for finish_start: the density stage's own path on the sorted particles (over
+// ranks, with the halos of the decomposition), so that they are the same bits for every rank
+// count. Every rank must agree that its share is usable.
+void StepRecipe::start_continuity(Particles& p, bool has_density,
+                                  const parallel::Communicator& share_of) {
   p.require(Field::density_rate);
   p.require(Field::density_half);
   const auto rho = std::as_const(p).real(Field::density);
   const bool usable =
       has_density && std::all_of(rho.begin(), rho.end(), [](double r) { return r > 0; });
-  if (usable) return;
+  if (!share_of.any(!usable)) return;
   continuity_summed_ = true;
+  continuity_start_pending_ = true;
+}
+
+physics::HydroConfig StepRecipe::summed_start() const {
   physics::HydroConfig summed = *scene_.hydro;
   summed.density_estimate = physics::DensityEstimate::standard;
-  tree::NeighbourSearch search(boundary_);
-  physics::compute_density(p, search, summed, scene_.run.dimension);
+  return summed;
+}
+
+void StepRecipe::finish_start(Particles& p, const parallel::Communicator& share_of) {
+  if (!continuity_start_pending_) return;
+  // The standard estimate's kernel sums, as the first step's sort and tree give them (over
+  // ranks: the decomposition, its halos and the density stage's restarts when h outgrows
+  // them); the start's floors are not the run's.
+  PhaseTimer unused;
+  const DensityFloors floors = density_floors_;
+  const physics::HydroConfig summed = summed_start();
+  density_config_ = &summed;
+  sort_and_build_tree(p, /*keep_previous_acceleration=*/false, unused);
+  select_active(p, std::nullopt);
+  set_step_lengths(p, StepLengths{});
+  if (domain_) {
+    distributed_density(p, 0, 0.0, unused);
+    domain_->drop_halos(p);
+    active_.clear();
+  } else {
+    density(p, 0, 0.0);
+  }
+  density_config_ = nullptr;
+  density_floors_ = floors;
+  continuity_start_pending_ = false;
+  if (fracture_start_pending_) start_fracture(p, share_of);
+  fracture_start_pending_ = false;
 }
 
 // The solids among the run's materials (those with a shear modulus); Tillotson solids that
@@ -480,20 +517,22 @@ void StepRecipe::fracture(Particles& p) {
 
 // Flaws from the initial conditions, else drawn now (seeding.hpp); the damage from the
 // initial conditions' D^(1/3), else from their D, else 0.
-void StepRecipe::start_fracture(Particles& p) {
+void StepRecipe::start_fracture(Particles& p, const parallel::Communicator& share_of) {
   const bool had_flaws = p.has(Field::activation_thresholds);
   const bool had_cuberoot = p.has(Field::damage_cuberoot);
   const bool had_damage = p.has(Field::damage);
   const bool had_active = p.has(Field::active_flaw_count);
   require(p, physics::fracture_fields);
   if (!had_flaws) {
-    flaws_drawn_ = true;
     const std::size_t drawn = physics::fracture::seed_flaws_by_material(
-        p, materials_, scene_.fracture->seed, scene_.path + " [fracture]");
-    std::fprintf(stderr,
-                 "sphrun: the initial conditions have no flaws: drew %zu for %zu particles "
-                 "([fracture] seed = %lld)\n",
-                 drawn, p.size(), static_cast<long long>(scene_.fracture->seed));
+        p, materials_, scene_.fracture->seed, scene_.path + " [fracture]", share_of);
+    const auto particles = share_of.sum(static_cast<std::int64_t>(p.size()));
+    if (parallel::Communicator::world().root())  // said once, also by a run over ranks
+      std::fprintf(stderr,
+                   "sphrun: the initial conditions have no flaws: drew %zu for %lld particles "
+                   "([fracture] seed = %lld)\n",
+                   drawn, static_cast<long long>(particles),
+                   static_cast<long long>(scene_.fracture->seed));
   }
   auto d = p.real(Field::damage_cuberoot);
   const auto D = std::as_const(p).real(Field::damage);

@@ -20,6 +20,7 @@
 #include "sph/integrator/run_report.hpp"
 #include "sph/integrator/time_step.hpp"
 #include "sph/integrator/timeline.hpp"
+#include "sph/parallel/communicator.hpp"
 #include "sph/physics/gravity/self_gravity.hpp"
 #include "sph/physics/hydro/density.hpp"
 #include "sph/physics/strength/solid_materials.hpp"
@@ -48,7 +49,10 @@ class StepRecipe {
  public:
   /// Allocates the fields the scene's effects need on `p`, configures the materials and
   /// gravity. Throws InputError for materials or gravity the particles cannot run with.
-  StepRecipe(const scene::Scene& scene, Particles& p);
+  /// `share_of`: the ranks of which `p` is this rank's share (the flaws a start draws are
+  /// then those of all the ranks' particles); one process when `p` is the whole state.
+  StepRecipe(const scene::Scene& scene, Particles& p,
+             const parallel::Communicator& share_of = parallel::Communicator{});
 
   /// Every rate at the current positions and velocities (acceleration, internal_energy_rate,
   /// potential, ...). Re-sorts `p` along the Morton curve. Throws NumericalError (naming the
@@ -102,11 +106,13 @@ class StepRecipe {
   /// set-up so that snapshots never repeat them as this run's.
   const std::vector<Field>& dropped_fields() const { return dropped_; }
   /// Whether the continuity density started from kernel sums (the initial conditions had no
-  /// usable densities): over ranks the sums of a rank's share would be wrong.
+  /// usable densities).
   bool continuity_started_from_sums() const { return continuity_summed_; }
-  /// Whether [fracture] drew the flaws (the initial conditions had none): the draw takes every
-  /// particle of a material, which over ranks no rank holds.
-  bool flaws_drawn() const { return flaws_drawn_; }
+  /// What the start needs the particles' neighbours for (the continuity density's kernel
+  /// sums where the initial conditions have no densities, then flaws drawn with those
+  /// densities), once the domain is set over ranks. Collective; nothing to do when the
+  /// initial conditions had all the start needs.
+  void finish_start(Particles& p, const parallel::Communicator& share_of);
   /// Gravity's own split of its time and its interactions, over the run.
   const GravityTotals& gravity_totals() const { return gravity_totals_; }
   /// Bytes of what the recipe keeps between steps besides the particle fields: the step's
@@ -136,9 +142,10 @@ class StepRecipe {
   void strength(Particles& p);
   void configure_strength(const Particles& p);
   void fracture(Particles& p);
-  void start_fracture(Particles& p);
+  void start_fracture(Particles& p, const parallel::Communicator& share_of);
+  physics::HydroConfig summed_start() const;
   bool continuity() const;
-  void start_continuity(Particles& p, bool has_density);
+  void start_continuity(Particles& p, bool has_density, const parallel::Communicator& share_of);
   void select_active(const Particles& p, std::optional<std::int64_t> active_at);
   void set_step_lengths(const Particles& p, const StepLengths& lengths);
   TimeStepCriteria criteria(const Particles& p) const;
@@ -158,7 +165,8 @@ class StepRecipe {
   std::vector<Field> dropped_;
   std::vector<std::uint8_t> active_;  // empty: all active
   bool continuity_summed_ = false;
-  bool flaws_drawn_ = false;
+  bool continuity_start_pending_ = false, fracture_start_pending_ = false;  // finish_start
+  const physics::HydroConfig* density_config_ = nullptr;  // the density stage's, if not [hydro]'s
   std::optional<std::int64_t> active_at_;  // the step's active time (time bins), or none
   StepLengths lengths_;                    // the step's lengths (for a density restart)
   physics::SolidMaterials solids_;         // [strength]: the solids among the run's materials

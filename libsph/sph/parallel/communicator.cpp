@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -155,6 +156,16 @@ std::string Communicator::first_message(const std::string& message) const {
   for (const auto& got : exchange(send))
     if (!got.empty()) return std::string(reinterpret_cast<const char*>(got.data()), got.size());
   return {};
+}
+
+std::vector<double> Communicator::gather_all(std::span<const double> values) const {
+  static_assert(sizeof(double) == sizeof(std::int64_t));
+  std::vector<std::int64_t> bits(values.size());
+  if (!bits.empty()) std::memcpy(bits.data(), values.data(), values.size_bytes());
+  const std::vector<std::int64_t> all = gather_all(std::span<const std::int64_t>(bits));
+  std::vector<double> out(all.size());
+  if (!out.empty()) std::memcpy(out.data(), all.data(), out.size() * sizeof(double));
+  return out;
 }
 
 std::vector<std::int64_t> Communicator::gather_all(std::span<const std::int64_t> values) const {

@@ -55,6 +55,8 @@ class Communicator {
   std::string first_message(const std::string& message) const;
   /// Every rank's values concatenated in rank order (the counts may differ by rank).
   std::vector<std::int64_t> gather_all(std::span<const std::int64_t> values) const;
+  /// The same for doubles, bit for bit.
+  std::vector<double> gather_all(std::span<const double> values) const;
   /// Personalised all-to-all: `send[r]` goes to rank r (send.size() == size()); returns what
   /// each rank sent to this one, indexed by source rank.
   std::vector<std::vector<std::byte>> exchange(

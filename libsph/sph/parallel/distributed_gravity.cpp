@@ -177,6 +177,65 @@ std::vector<tree::Node> clusters(std::span<const tree::Node> groups, std::uint32
 // (tests/mpi/gravity.cpp).
 constexpr std::uint32_t cluster_size = 128;
 
+// This rank's results from the walk's arrays (its particles from `own_at`), and the
+// potential energy of every rank's active particles, summed exactly.
+double own_results(std::span<const std::uint8_t> sinks, std::size_t own_at,
+                   std::span<const double> mass, const std::vector<double>& ax,
+                   const std::vector<double>& ay, const std::vector<double>& az,
+                   const std::vector<double>& phi, Vec3Span acc_out, std::span<double> pot_out,
+                   const Communicator& comm) {
+  ExactSum energy;
+  for (std::size_t i = 0; i < mass.size(); ++i) {
+    if (!sinks[own_at + i]) continue;
+    acc_out.x[i] = ax[own_at + i];
+    acc_out.y[i] = ay[own_at + i];
+    acc_out.z[i] = az[own_at + i];
+    if (!pot_out.empty()) pot_out[i] = phi[own_at + i];
+    energy.add(0.5 * mass[i] * phi[own_at + i]);
+  }
+  comm.sum(energy);
+  return energy.value();
+}
+
+// Direct summation sums every pair: every rank takes every particle's inputs, in rank order
+// (the global order, in which the serial call sums its sources), and sums its own sinks; the
+// grad-h pass (each source's zeta) runs on every rank over all. The reference solver, for
+// small N: memory per rank is the whole set.
+gravity::GravityResult direct_over_ranks(ConstVec3Span x, std::span<const double> mass,
+                                         std::span<const double> h,
+                                         const gravity::GravityConfig& cfg, Vec3Span acc_out,
+                                         std::span<double> pot_out,
+                                         const gravity::GradHTerms& grad_h,
+                                         std::span<const std::uint8_t> active,
+                                         const Communicator& comm) {
+  const std::size_t n = x.x.size();
+  const auto counts = comm.gather_all(std::vector<std::int64_t>{static_cast<std::int64_t>(n)});
+  std::size_t own_at = 0;
+  for (int r = 0; r < comm.rank(); ++r) own_at += static_cast<std::size_t>(counts[r]);
+  const std::vector<double> ax_in = comm.gather_all(x.x), ay_in = comm.gather_all(x.y),
+                            az_in = comm.gather_all(x.z), m_in = comm.gather_all(mass);
+  const std::vector<double> h_in =
+      comm.any(!h.empty()) ? comm.gather_all(h) : std::vector<double>{};
+  std::vector<double> omega, density;
+  gravity::GradHTerms all_grad_h = grad_h;
+  if (comm.any(grad_h.active())) {
+    omega = comm.gather_all(grad_h.omega);
+    density = comm.gather_all(grad_h.density);
+    all_grad_h.omega = omega;
+    all_grad_h.density = density;
+  }
+  const std::size_t total = m_in.size();
+  std::vector<std::uint8_t> sinks(total, 0);
+  for (std::size_t i = 0; i < n; ++i) sinks[own_at + i] = active.empty() || active[i] ? 1 : 0;
+  std::vector<double> ax(total), ay(total), az(total), phi(total);
+  gravity::GravityResult r =
+      gravity::compute_gravity(ConstVec3Span{ax_in, ay_in, az_in}, m_in, h_in, cfg,
+                               Vec3Span{ax, ay, az}, phi, {}, all_grad_h, nullptr, sinks);
+  r.potential_energy = own_results(sinks, own_at, mass, ax, ay, az, phi, acc_out, pot_out, comm);
+  r.particles_held = total;
+  return r;
+}
+
 }  // namespace
 
 gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, ConstVec3Span x,
@@ -186,8 +245,12 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
                                            const gravity::GradHTerms& grad_h,
                                            std::span<const std::uint8_t> active,
                                            const Communicator& comm) {
+  if (cfg.mode == gravity::GravityMode::direct)
+    return direct_over_ranks(x, mass, h, cfg, acc_out, pot_out, grad_h, active, comm);
   if (cfg.mode != gravity::GravityMode::tree)
-    throw InputError("gravity", "over several ranks self-gravity is the tree code's only");
+    throw InputError("gravity",
+                     "over several ranks self-gravity is the tree code's or "
+                     "direct summation's only");
   const std::size_t n = x.x.size();
   if (keys.size() != n || (!active.empty() && active.size() != n) || acc_out.x.size() != n ||
       (!pot_out.empty() && pot_out.size() != n))
@@ -370,17 +433,7 @@ gravity::GravityResult distributed_gravity(std::span<const std::uint64_t> keys, 
   std::vector<double> ax(m), ay(m), az(m), phi(m);
   const std::vector<std::uint8_t> sinks = active_here(as);
   const gravity::GravityResult r = w.walk(wt, groups, sinks, Vec3Span{ax, ay, az}, phi);
-  ExactSum energy;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!sinks[own_at + i]) continue;
-    acc_out.x[i] = ax[own_at + i];
-    acc_out.y[i] = ay[own_at + i];
-    acc_out.z[i] = az[own_at + i];
-    if (!pot_out.empty()) pot_out[i] = phi[own_at + i];
-    energy.add(0.5 * mass[i] * phi[own_at + i]);
-  }
-  comm.sum(energy);
-  res.potential_energy = energy.value();
+  res.potential_energy = own_results(sinks, own_at, mass, ax, ay, az, phi, acc_out, pot_out, comm);
   std::array<std::int64_t, 4> counts{static_cast<std::int64_t>(r.particle_interactions),
                                      static_cast<std::int64_t>(r.near_interactions),
                                      static_cast<std::int64_t>(r.softened_interactions),

@@ -32,7 +32,7 @@ namespace sph::parallel {
 /// the Domain's decomposition, with their `keys` of the global box) among every rank's: the
 /// arguments as compute_gravity's, this rank's entries only; the result of each active
 /// particle equals the serial call's bit for bit, and the counters and potential energy are
-/// every rank's summed. Only GravityMode::tree (InputError otherwise). Collective.
+/// every rank's summed. GravityMode::tree and direct (InputError otherwise). Collective.
 gravity::GravityResult distributed_gravity(
     std::span<const std::uint64_t> keys, ConstVec3Span position, std::span<const double> mass,
     std::span<const double> h, const gravity::GravityConfig& config, Vec3Span acc_out,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <utility>
 #include <vector>
@@ -20,33 +21,78 @@ std::uint64_t material_seed(std::int64_t seed, std::int64_t material_id) {
   return z ^ (z >> 31);
 }
 
+namespace {
+
+// Every particle of the draw, local or gathered from the ranks: material, ID, mass and
+// density (NaN where the particles carry none), and which of them are this rank's (their
+// local index, or -1).
+struct Draw {
+  std::vector<std::int64_t> material, id;
+  std::vector<double> mass, density;
+  std::vector<std::int64_t> local;
+};
+
+Draw everyone(const Particles& p, const parallel::Communicator& comm) {
+  const std::size_t n = p.size();
+  const auto mat = p.integer(Field::material_id);
+  const auto id = p.integer(Field::particle_id);
+  const auto mass = p.real(Field::mass);
+  const bool has_density = p.has(Field::density);
+  // Four int64 words per particle; the doubles travel as their bits.
+  std::vector<std::int64_t> mine(4 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double rho = has_density ? p.real(Field::density)[i] : std::nan("");
+    mine[4 * i] = mat[i];
+    mine[4 * i + 1] = id[i];
+    std::memcpy(&mine[4 * i + 2], &mass[i], sizeof(double));
+    std::memcpy(&mine[4 * i + 3], &rho, sizeof(double));
+  }
+  const std::vector<std::int64_t> all = comm.distributed() ? comm.gather_all(mine) : mine;
+  // This rank's particles start after the counts of the ranks before it.
+  const auto counts = comm.gather_all(std::vector<std::int64_t>{static_cast<std::int64_t>(n)});
+  std::size_t before = 0;
+  for (int r = 0; r < comm.rank(); ++r) before += static_cast<std::size_t>(counts[r]);
+  Draw d;
+  const std::size_t total = all.size() / 4;
+  d.material.resize(total), d.id.resize(total), d.mass.resize(total), d.density.resize(total);
+  d.local.assign(total, -1);
+  for (std::size_t k = 0; k < total; ++k) {
+    d.material[k] = all[4 * k];
+    d.id[k] = all[4 * k + 1];
+    std::memcpy(&d.mass[k], &all[4 * k + 2], sizeof(double));
+    std::memcpy(&d.density[k], &all[4 * k + 3], sizeof(double));
+  }
+  for (std::size_t i = 0; i < n; ++i) d.local[before + i] = static_cast<std::int64_t>(i);
+  return d;
+}
+
+}  // namespace
+
 std::size_t seed_flaws_by_material(Particles& p, const eos::Materials& materials, std::int64_t seed,
-                                   const std::string& where) {
+                                   const std::string& where, const parallel::Communicator& comm) {
   p.require(Field::flaw_count);
   p.require(Field::first_flaw_index);
   p.require(Field::activation_thresholds);
-  const std::size_t n = p.size();
-  const auto mat = std::as_const(p).integer(Field::material_id);
-  const auto id = std::as_const(p).integer(Field::particle_id);
-  const auto mass = std::as_const(p).real(Field::mass);
-  const std::span<const double> density =
-      p.has(Field::density) ? std::as_const(p).real(Field::density) : std::span<const double>{};
+  const Draw d = everyone(p, comm);
+  const std::size_t n = d.id.size();
   auto count = p.integer(Field::flaw_count);
   auto first = p.integer(Field::first_flaw_index);
   std::fill(count.begin(), count.end(), 0);
   std::fill(first.begin(), first.end(), 0);
 
-  // Particles in ascending ID, grouped by material: the draw does not depend on file order.
+  // Particles in ascending ID, grouped by material: the draw does not depend on file order
+  // (nor on the ranks that hold the particles).
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return mat[a] != mat[b] ? mat[a] < mat[b] : id[a] < id[b];
+    return d.material[a] != d.material[b] ? d.material[a] < d.material[b] : d.id[a] < d.id[b];
   });
   std::vector<double> pool;
+  std::size_t total = 0;
   for (std::size_t lo = 0; lo < n;) {
     std::size_t hi = lo;
-    while (hi < n && mat[order[hi]] == mat[order[lo]]) ++hi;
-    const std::int64_t material_id = mat[order[lo]];
+    while (hi < n && d.material[order[hi]] == d.material[order[lo]]) ++hi;
+    const std::int64_t material_id = d.material[order[lo]];
     const eos::SolidParams s =
         materials.has(material_id) ? materials.material(material_id).solid : eos::SolidParams{};
     const bool has_k = std::isfinite(s.weibull_k), has_m = std::isfinite(s.weibull_m);
@@ -60,28 +106,30 @@ std::size_t seed_flaws_by_material(Particles& p, const eos::Materials& materials
       const double rho_ref = materials.material(material_id).rho_ref;
       std::vector<double> volume(hi - lo);
       for (std::size_t k = lo; k < hi; ++k) {
-        const std::size_t i = order[k];
-        const double rho = !density.empty() && density[i] > 0 ? density[i] : rho_ref;
+        const std::size_t j = order[k];
+        const double rho = d.density[j] > 0 ? d.density[j] : rho_ref;
         if (!(rho > 0) || !std::isfinite(rho))
-          throw InputError(where, "particle " + std::to_string(id[i]) + " (material " +
+          throw InputError(where, "particle " + std::to_string(d.id[j]) + " (material " +
                                       std::to_string(material_id) +
                                       ") has no density to give its flaws a volume");
-        volume[k - lo] = mass[i] / rho;
+        volume[k - lo] = d.mass[j] / rho;
       }
       const Flaws f =
           seed_flaws(volume, s.weibull_k, s.weibull_m, material_seed(seed, material_id));
       const std::vector<std::size_t> offsets = flaw_offsets(f.count);
-      const auto base = static_cast<std::int64_t>(pool.size());
       for (std::size_t k = lo; k < hi; ++k) {
-        const std::size_t i = order[k];
-        count[i] = f.count[k - lo];
-        first[i] = base + static_cast<std::int64_t>(offsets[k - lo]);
+        const std::int64_t i = d.local[order[k]];
+        if (i < 0) continue;  // another rank's
+        const auto at = static_cast<std::size_t>(i);
+        count[at] = f.count[k - lo];
+        first[at] = static_cast<std::int64_t>(pool.size());
+        const auto from = f.thresholds.begin() + static_cast<std::ptrdiff_t>(offsets[k - lo]);
+        pool.insert(pool.end(), from, from + f.count[k - lo]);
       }
-      pool.insert(pool.end(), f.thresholds.begin(), f.thresholds.end());
+      total += f.thresholds.size();
     }
     lo = hi;
   }
-  const std::size_t total = pool.size();
   p.assign_pool(Field::activation_thresholds, std::move(pool));
   return total;
 }

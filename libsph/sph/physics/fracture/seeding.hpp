@@ -8,6 +8,7 @@
 
 #include "sph/core/particles.hpp"
 #include "sph/eos/materials.hpp"
+#include "sph/parallel/communicator.hpp"
 
 namespace sph::physics::fracture {
 
@@ -22,7 +23,11 @@ std::uint64_t material_seed(std::int64_t seed, std::int64_t material_id);
 /// field where allocated and positive, else the material's reference density), seeded with
 /// material_seed(seed, id). Returns the number of flaws drawn. InputError (naming `where`)
 /// when a volume cannot be formed or a solid has one Weibull constant without the other.
+/// Over ranks (`p` this rank's share), the draw is the one of all the particles: every rank
+/// gathers every particle's material, ID, mass and density once, draws them all as one
+/// process would, and keeps its own particles' flaws; the count returned is the total.
 std::size_t seed_flaws_by_material(Particles& p, const eos::Materials& materials, std::int64_t seed,
-                                   const std::string& where);
+                                   const std::string& where,
+                                   const parallel::Communicator& comm = parallel::Communicator{});
 
 }  // namespace sph::physics::fracture
