@@ -1,10 +1,11 @@
 // Reading a file in shares (io::ReadOptions::share_index/share_count, each MPI rank its own
 // rows): the shares, in order, are the whole file's particles, every field bit for bit, for
-// any share count (more shares than particles included); a file with a pool (flaw
-// thresholds) is read whole and narrowed, each particle with its own entries.
+// any share count (more shares than particles included); a pool (flaw thresholds) as
+// write_snapshot writes it is read as the entries the share's particles address, no more.
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <vector>
 
 #include "sph/io/snapshot.hpp"
 #include "support/particle_cloud.hpp"
@@ -79,7 +80,22 @@ TEST(SnapshotShares, SharesInOrderAreTheWholeFile) {
   }
 }
 
-TEST(SnapshotShares, APoolFileIsNarrowedWithItsEntries) {
+// Each share holds only its own particles' entries: a rank's memory follows its share.
+void expect_own_entries_only(const std::string& path, std::size_t shares) {
+  for (std::size_t k = 0; k < shares; ++k) {
+    io::ReadOptions ro;
+    ro.required = {Field::position};
+    ro.share_index = k;
+    ro.share_count = shares;
+    const Particles p = io::read_snapshot(path, ro).particles;
+    std::int64_t entries = 0;
+    for (const std::int64_t c : p.integer(Field::flaw_count)) entries += c;
+    EXPECT_EQ(static_cast<std::int64_t>(p.pool(Field::activation_thresholds).size()), entries)
+        << "share " << k << " of " << shares;
+  }
+}
+
+TEST(SnapshotShares, APoolIsReadAsTheEntriesOfTheShare) {
   test::TempDir dir;
   io::Snapshot s;
   s.particles = test::particle_cloud(300);
@@ -92,6 +108,31 @@ TEST(SnapshotShares, APoolFileIsNarrowedWithItsEntries) {
   for (std::size_t shares : {2, 3, 5}) {
     SCOPED_TRACE(shares);
     expect_same(concatenated(path, shares, whole.size()), whole);
+    expect_own_entries_only(path, shares);
+  }
+  // The pool in reverse particle order (as after a Morton sort without compaction): each
+  // share's entries are still one range.
+  Particles reversed = s.particles;
+  {
+    const auto count = reversed.integer(Field::flaw_count);
+    auto first = reversed.integer(Field::first_flaw_index);
+    const auto pool = std::as_const(s.particles).pool(Field::activation_thresholds);
+    std::vector<double> entries;
+    for (std::size_t i = reversed.size(); i-- > 0;) {
+      const auto from = static_cast<std::size_t>(s.particles.integer(Field::first_flaw_index)[i]);
+      first[i] = static_cast<std::int64_t>(entries.size());
+      for (std::int64_t k = 0; k < count[i]; ++k)
+        entries.push_back(pool[from + static_cast<std::size_t>(k)]);
+    }
+    reversed.assign_pool(Field::activation_thresholds, std::move(entries));
+  }
+  io::Snapshot r;
+  r.particles = std::move(reversed);
+  io::write_snapshot(dir.file("reversed.h5"), r);
+  for (std::size_t shares : {2, 3}) {
+    SCOPED_TRACE(shares);
+    expect_same(concatenated(dir.file("reversed.h5"), shares, whole.size()), whole);
+    expect_own_entries_only(dir.file("reversed.h5"), shares);
   }
 }
 

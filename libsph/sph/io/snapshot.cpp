@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -270,7 +271,8 @@ std::string particle_entry(const Particles& p, std::size_t i) {
 // Read pool field f if its dataset is there: (M,), any M, or SWIFT example scripts' (N, K),
 // row i holding particle i's thresholds (then flattened; `row_width` = K, else 0).
 bool read_pool(hid_t group, Field f, Particles& p, std::size_t n, hsize_t& row_width,
-               const FileUnits& units, const std::string& name) {
+               const FileUnits& units, const std::string& name,
+               std::optional<std::pair<hsize_t, hsize_t>> entries = std::nullopt) {
   const FieldInfo& fi = info(f);
   const std::string dataset_name(fi.swift_name);
   row_width = 0;
@@ -292,10 +294,25 @@ bool read_pool(hid_t group, Field f, Particles& p, std::size_t n, hsize_t& row_w
   Handle type = detail::type_handle(H5Dget_type(dataset));
   require_numeric_type(type, name, where);
   if (rank == 2) row_width = dims[1];
-  std::vector<double> values(rank == 2 ? dims[0] * dims[1] : dims[0]);
-  if (!values.empty() &&
-      H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
-    throw InputError(name, where + " cannot be read");
+  std::vector<double> values;
+  if (entries) {  // a share's entries of a 1D pool, [lo, hi) clamped to the dataset
+    const hsize_t lo = std::min<hsize_t>(entries->first, dims[0]);
+    const hsize_t hi = std::clamp<hsize_t>(entries->second, lo, dims[0]);
+    values.resize(hi - lo);
+    Handle file_space = detail::dataspace_handle(H5Dget_space(dataset));
+    const hsize_t start[1] = {lo}, count[1] = {hi - lo};
+    Handle memory_space = detail::dataspace_handle(H5Screate_simple(1, count, nullptr));
+    if (!values.empty() &&
+        (H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, count, nullptr) < 0 ||
+         H5Dread(dataset, H5T_NATIVE_DOUBLE, memory_space, file_space, H5P_DEFAULT, values.data()) <
+             0))
+      throw InputError(name, where + " cannot be read");
+  } else {
+    values.resize(rank == 2 ? dims[0] * dims[1] : dims[0]);
+    if (!values.empty() &&
+        H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
+      throw InputError(name, where + " cannot be read");
+  }
   const double factor = units.to_si(fi.dimension);
   if (factor != 1.0)
     for (double& x : values) x *= factor;
@@ -379,6 +396,30 @@ std::vector<std::pair<std::string, std::string>> read_parameter_group(hid_t file
   return out;
 }
 
+// Whether pool f can be read by share: 1D, with both its index datasets.
+bool pool_readable_by_share(hid_t group, Field f, const std::string& name) {
+  const PoolIndex ix = pool_index_of(f);
+  if (!has_link(group, std::string(info(ix.first).swift_name).c_str()) ||
+      !has_link(group, std::string(info(ix.count).swift_name).c_str()))
+    return false;
+  const std::string dataset(info(f).swift_name);
+  return open_dataset(group, dataset, dataset_path(dataset), name).rank == 1;
+}
+
+// The entries [lo, hi) of a pool that a share's particles address (empty: none). Bad
+// indices are left for validate_pool to name (the range is clamped to the dataset).
+std::pair<hsize_t, hsize_t> share_entries(const Particles& p, const PoolIndex& ix) {
+  const auto first = p.integer(ix.first), count = p.integer(ix.count);
+  std::int64_t lo = std::numeric_limits<std::int64_t>::max(), hi = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (count[i] <= 0) continue;
+    lo = std::min(lo, first[i]);
+    hi = std::max(hi, first[i] + count[i]);
+  }
+  if (hi <= 0 || lo >= hi) return {0, 0};
+  return {static_cast<hsize_t>(std::max<std::int64_t>(lo, 0)), static_cast<hsize_t>(hi)};
+}
+
 Snapshot read_contents(hid_t file, const std::string& name, const ReadOptions& options) {
   Snapshot s;
   const FileUnits units = read_units(file, name);
@@ -412,12 +453,16 @@ Snapshot read_contents(hid_t file, const std::string& name, const ReadOptions& o
   Handle group = open_group(file, particle_group, name);
   std::size_t n = 0;
   bool n_known = false;
-  // A share of the rows, unless a pool field is there (its entries are not in row order for
-  // every layout: the whole file is read, then narrowed to the share in read_snapshot).
+  // A share of the rows. A pool is read by share when its entries are addressed by both
+  // index datasets and it is 1D (as this toolchain and SWIFT write it): the share's entries
+  // are then the range its first indices and counts span (contiguous in particle order). In
+  // other layouts ((N, K), first indices implied) the whole file is read, then narrowed.
   Rows rows{options.share_index, options.share_count};
   for (const auto& fi : all_fields())
-    if (fi.kind == FieldKind::pool && has_link(group, std::string(fi.swift_name).c_str()))
+    if (fi.kind == FieldKind::pool && has_link(group, std::string(fi.swift_name).c_str()) &&
+        !pool_readable_by_share(group, fi.field, name))
       rows = Rows{};
+  const bool by_share = rows.count > 1;
   // Coordinates first: they fix N.
   if (!read_field(group, Field::position, s.particles, n, n_known, units, name, rows))
     throw InputError(name, "required dataset /PartType0/Coordinates is missing");
@@ -426,16 +471,30 @@ Snapshot read_contents(hid_t file, const std::string& name, const ReadOptions& o
   in_file[index(Field::position)] = true;
   for (const auto& fi : all_fields()) {
     if (fi.field == Field::position) continue;
-    const bool got =
-        fi.kind == FieldKind::pool
-            ? read_pool(group, fi.field, s.particles, n, row_width[index(fi.field)], units, name)
-            : read_field(group, fi.field, s.particles, n, n_known, units, name, rows);
+    if (fi.kind == FieldKind::pool) continue;  // after their index fields, below
+    const bool got = read_field(group, fi.field, s.particles, n, n_known, units, name, rows);
     in_file[index(fi.field)] = got;
     if (!got && std::find(options.required.begin(), options.required.end(), fi.field) !=
                     options.required.end()) {
       std::string names = "/PartType0/" + std::string(fi.swift_name);
       if (!fi.ic_name.empty()) names += " (or " + std::string(fi.ic_name) + ")";
       throw InputError(name, "required dataset " + names + " is missing");
+    }
+  }
+  for (const auto& fi : all_fields()) {
+    if (fi.kind != FieldKind::pool) continue;
+    const PoolIndex ix = pool_index_of(fi.field);
+    std::optional<std::pair<hsize_t, hsize_t>> entries;
+    if (by_share && in_file[index(ix.first)] && in_file[index(ix.count)])
+      entries = share_entries(s.particles, ix);
+    const bool got = read_pool(group, fi.field, s.particles, n, row_width[index(fi.field)], units,
+                               name, entries);
+    in_file[index(fi.field)] = got;
+    if (got && entries) {  // the share's first indices count from its first entry
+      const auto first = s.particles.integer(ix.first);
+      const auto count = s.particles.integer(ix.count);
+      for (std::size_t i = 0; i < first.size(); ++i)  // (a particle without entries: 0)
+        first[i] = count[i] > 0 ? first[i] - static_cast<std::int64_t>(entries->first) : 0;
     }
   }
   complete_pools(s.particles, in_file, row_width, name);

@@ -53,8 +53,10 @@ struct ReadOptions {
   std::function<void(const Particles&, const std::string&)> check;
   /// Read only share `share_index` of `share_count` equal, consecutive row ranges (rows
   /// [N k/P, N (k+1)/P)): each MPI rank reads its own part of an initial-conditions file
-  /// (issue 22). The checks then see that part only (IDs are unique within it). A file with
-  /// a pool field (flaw thresholds) is read whole and narrowed.
+  /// (issue 22). The checks then see that part only (IDs are unique within it). A pool
+  /// (flaw thresholds) written 1D with both index datasets, as write_snapshot writes it, is
+  /// read as the range of entries the share's particles address; in SWIFT's other layouts
+  /// ((N, K), or without FirstFlawIndices) the file is read whole and narrowed.
   std::size_t share_index = 0, share_count = 1;
 };
 
