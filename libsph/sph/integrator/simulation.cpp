@@ -145,7 +145,10 @@ class Simulation {
       if (options_.progress) warn_about_scales();
       initial_ = measure(p_, {}, comm_);
       next_snapshot_time_ = time_;
-      write_due_snapshot();
+      {
+        auto io = timer_.time(Phase::io);
+        write_due_snapshot();
+      }
       if (binned()) open_steps();
       if (table) table->write(step_, time_, 0.0, initial_, 0.0, 0.0, timer_.step(), total);
     }
