@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <map>
 
 #include "sph/core/sfc.hpp"
@@ -86,6 +87,35 @@ TEST(Halos, NeighbourListsEqualTheWholeSets) {
   // Halos for the density loop's reach (1.1 H), then h grows by 10%: still complete.
   auto extents =
       leaf_extents(tree, keys, std::as_const(p).vec(Field::position), supports(p, 1.0), world());
+  // The extents of this rank's neighbours only (what a run's Domain uses) give the same halos,
+  // from no more leaves than every rank's.
+  {
+    Particles q = p;
+    std::vector<std::uint64_t> q_keys = keys;
+    std::vector<std::uint8_t> q_owned;
+    const auto near = near_leaf_extents(tree, q_keys, std::as_const(q).vec(Field::position),
+                                        supports(q, 1.0), domains, 1.1, world());
+    std::size_t known = 0, all_known = 0;
+    for (std::size_t i = 0; i < near.size(); ++i) {
+      known += !near[i].empty();
+      all_known += !extents[i].empty();
+      if (!near[i].empty()) {
+        EXPECT_EQ(std::memcmp(&near[i], &extents[i], sizeof(LeafExtent)), 0) << "leaf " << i;
+      }
+    }
+    EXPECT_LE(known, all_known);
+    exchange_halos(q, q_keys, q_owned, tree, near, domains, 1.1, world());
+    Particles r = p;
+    std::vector<std::uint64_t> r_keys = keys;
+    std::vector<std::uint8_t> r_owned;
+    exchange_halos(r, r_keys, r_owned, tree, extents, domains, 1.1, world());
+    EXPECT_EQ(q_keys, r_keys);
+    EXPECT_EQ(q_owned, r_owned);
+    const auto qi = std::as_const(q).integer(Field::particle_id);
+    const auto ri = std::as_const(r).integer(Field::particle_id);
+    EXPECT_TRUE(std::equal(qi.begin(), qi.end(), ri.begin(), ri.end()));
+    if (world().root()) std::printf("leaf extents known to rank 0: %zu of %zu\n", known, all_known);
+  }
   std::vector<std::uint8_t> owned;
   exchange_halos(p, keys, owned, tree, extents, domains, 1.1, world());
   EXPECT_EQ(static_cast<std::size_t>(std::count(owned.begin(), owned.end(), 1)), own);

@@ -45,8 +45,8 @@ void Domain::exchange_halos(Particles& p, std::span<const double> support) {
     throw std::logic_error("Domain::exchange_halos: one support radius per owned particle");
   halo_support_.assign(support.begin(), support.end());
   if (!comm_.distributed()) return;
-  const auto extents =
-      leaf_extents(tree_, keys_, std::as_const(p).vec(Field::position), support, comm_);
+  const auto extents = near_leaf_extents(tree_, keys_, std::as_const(p).vec(Field::position),
+                                         support, domains_, options_.reach, comm_, options_.period);
   HaloLists lists;
   const std::size_t own = p.size();
   parallel::exchange_halos(p, keys_, owned_, tree_, extents, domains_, options_.reach, comm_,

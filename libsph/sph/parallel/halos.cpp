@@ -1,6 +1,7 @@
 #include "sph/parallel/halos.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -52,17 +53,17 @@ bool within_reach(const LeafExtent& a, const LeafExtent& b, double reach, const 
   return gap2(a, b, period) < r * r;
 }
 
-std::vector<std::size_t> needed_by(const std::vector<int>& owner,
-                                   std::span<const LeafExtent> extents, int rank, double reach,
-                                   const Period& period) {
+// The leaves among `candidates` (ascending) that lie within reach of one of `mine` (rank's
+// leaves, ascending along the curve).
+std::vector<std::size_t> within_reach_of(const std::vector<std::size_t>& mine,
+                                         const std::vector<std::size_t>& candidates,
+                                         std::span<const LeafExtent> extents, double reach,
+                                         const Period& period) {
   // This rank's leaves in runs of consecutive ones (close along the curve, so their union
   // box is tight), each with its union box: a leaf of another rank is tested against a
   // run's box first and against the run's leaves only if that box is within reach. The
   // test is the same (a union box within reach is necessary for any of its leaves).
   constexpr std::size_t run_length = 16;
-  std::vector<std::size_t> mine;
-  for (std::size_t i = 0; i < owner.size(); ++i)
-    if (!extents[i].empty() && owner[i] == rank) mine.push_back(i);
   std::vector<std::size_t> halo;
   if (mine.empty()) return halo;
   std::vector<LeafExtent> runs;
@@ -74,8 +75,7 @@ std::vector<std::size_t> needed_by(const std::vector<int>& owner,
     runs.push_back(box);
     grow(around, box);
   }
-  for (std::size_t b = 0; b < owner.size(); ++b) {
-    if (owner[b] == rank || extents[b].empty()) continue;
+  for (const std::size_t b : candidates) {
     const LeafExtent& B = extents[b];
     if (!within_reach(around, B, reach, period)) continue;
     bool needed = false;
@@ -88,6 +88,25 @@ std::vector<std::size_t> needed_by(const std::vector<int>& owner,
     if (needed) halo.push_back(b);
   }
   return halo;
+}
+
+// Each rank's known leaves with particles, ascending.
+std::vector<std::vector<std::size_t>> leaves_by_rank(const std::vector<int>& owner,
+                                                     std::span<const LeafExtent> extents,
+                                                     int ranks) {
+  std::vector<std::vector<std::size_t>> by(static_cast<std::size_t>(ranks));
+  for (std::size_t i = 0; i < owner.size(); ++i)
+    if (!extents[i].empty()) by[static_cast<std::size_t>(owner[i])].push_back(i);
+  return by;
+}
+
+std::vector<std::size_t> needed_by(const std::vector<int>& owner,
+                                   std::span<const LeafExtent> extents, int rank, double reach,
+                                   const Period& period) {
+  std::vector<std::size_t> mine, others;
+  for (std::size_t i = 0; i < owner.size(); ++i)
+    if (!extents[i].empty()) (owner[i] == rank ? mine : others).push_back(i);
+  return within_reach_of(mine, others, extents, reach, period);
 }
 }  // namespace
 
@@ -123,6 +142,61 @@ std::vector<LeafExtent> leaf_extents(const KeyTree& tree,
   return extents;
 }
 
+std::vector<LeafExtent> near_leaf_extents(const KeyTree& tree,
+                                          std::span<const std::uint64_t> sorted_keys,
+                                          ConstVec3Span position, std::span<const double> support,
+                                          const Domains& domains, double reach,
+                                          const Communicator& comm, const Period& period) {
+  const Communicator one;
+  std::vector<LeafExtent> extents = leaf_extents(tree, sorted_keys, position, support, one);
+  if (!comm.distributed()) return extents;
+  const auto owner = leaf_owners(tree, domains);
+  // This rank's box: the union of its leaves, with their largest support (7 numbers per rank).
+  LeafExtent box = empty_extent();
+  std::vector<std::size_t> own;
+  for (std::size_t i = 0; i < extents.size(); ++i) {
+    if (extents[i].empty()) continue;
+    if (owner[i] != comm.rank())
+      throw std::invalid_argument("near_leaf_extents: a particle outside this rank's domain");
+    grow(box, extents[i]);
+    own.push_back(i);
+  }
+  const std::vector<double> mine{box.lo[0], box.lo[1], box.lo[2], box.hi[0],
+                                 box.hi[1], box.hi[2], box.h_max};
+  const std::vector<double> boxes = comm.gather_all(mine);
+  // To each rank the leaves within reach of its box (a leaf within reach of one of its leaves
+  // is within reach of their union, whose support is the largest): index and extent.
+  const auto ranks = static_cast<std::size_t>(comm.size());
+  std::vector<std::vector<std::byte>> send(ranks);
+  for (std::size_t r = 0; r < ranks; ++r) {
+    if (static_cast<int>(r) == comm.rank()) continue;
+    const double* b = &boxes[7 * r];
+    const LeafExtent theirs{{b[0], b[1], b[2]}, {b[3], b[4], b[5]}, b[6]};
+    if (theirs.empty()) continue;
+    for (const std::size_t i : own) {
+      if (!within_reach(theirs, extents[i], reach, period)) continue;
+      const std::uint64_t index = i;
+      const auto* ip = reinterpret_cast<const std::byte*>(&index);
+      const auto* ep = reinterpret_cast<const std::byte*>(&extents[i]);
+      send[r].insert(send[r].end(), ip, ip + sizeof index);
+      send[r].insert(send[r].end(), ep, ep + sizeof(LeafExtent));
+    }
+  }
+  constexpr std::size_t record = sizeof(std::uint64_t) + sizeof(LeafExtent);
+  for (const auto& got : comm.exchange(send)) {
+    if (got.size() % record != 0)
+      throw std::runtime_error("near_leaf_extents: a message of partial records");
+    for (std::size_t at = 0; at < got.size(); at += record) {
+      std::uint64_t index = 0;
+      std::memcpy(&index, got.data() + at, sizeof index);
+      if (index >= extents.size())
+        throw std::runtime_error("near_leaf_extents: a leaf index outside the tree");
+      std::memcpy(&extents[index], got.data() + at + sizeof index, sizeof(LeafExtent));
+    }
+  }
+  return extents;
+}
+
 std::vector<std::size_t> halo_leaves(const KeyTree& tree, std::span<const LeafExtent> extents,
                                      const Domains& domains, int rank, double reach,
                                      const Period& period) {
@@ -152,13 +226,15 @@ void exchange_halos(Particles& p, std::vector<std::uint64_t>& keys,
   if (keys.size() != p.size()) throw std::invalid_argument("exchange_halos: one key each");
   const auto owner = leaf_owners(tree, domains);
   const auto ranks = static_cast<std::size_t>(comm.size());
-  // What every other rank needs of this rank's leaves: each rank decides it for all, from the
-  // same replicated tree and extents, so no request message is needed.
+  // What every other rank needs of this rank's leaves: this rank decides it from the other's
+  // leaves it knows (all, or those near it: near_leaf_extents), so no request message is
+  // needed. The test is symmetric in the two leaves, so the other rank would decide the same.
+  const auto known = leaves_by_rank(owner, extents, comm.size());
+  const auto& own_leaves = known[static_cast<std::size_t>(comm.rank())];
   std::vector<std::vector<std::size_t>> send_index(ranks);
   for (std::size_t r = 0; r < ranks; ++r) {
-    if (static_cast<int>(r) == comm.rank()) continue;
-    for (std::size_t b : needed_by(owner, extents, static_cast<int>(r), reach, period)) {
-      if (owner[b] != comm.rank()) continue;
+    if (static_cast<int>(r) == comm.rank() || known[r].empty()) continue;
+    for (std::size_t b : within_reach_of(known[r], own_leaves, extents, reach, period)) {
       const std::size_t lo = first_at_or_after(keys, tree.leaves[b]);
       const std::size_t hi = first_at_or_after(keys, tree.leaves[b + 1]);
       for (std::size_t k = lo; k < hi; ++k) send_index[r].push_back(k);

@@ -36,6 +36,17 @@ std::vector<LeafExtent> leaf_extents(const KeyTree& tree,
                                      ConstVec3Span position, std::span<const double> support,
                                      const Communicator& comm);
 
+/// This rank's own leaves' extents and, of the other ranks' leaves, those within reach of this
+/// rank's box (the union of its leaves, with their largest support): all that exchange_halos
+/// needs, from the ranks near this one only (the others' leaves stay empty). Each rank's box
+/// goes to all (7 numbers), each leaf's extent only to the ranks it may be a halo of.
+/// `position`, `support` and `sorted_keys`: this rank's owned particles. Collective.
+std::vector<LeafExtent> near_leaf_extents(const KeyTree& tree,
+                                          std::span<const std::uint64_t> sorted_keys,
+                                          ConstVec3Span position, std::span<const double> support,
+                                          const Domains& domains, double reach,
+                                          const Communicator& comm, const Period& period = {});
+
 /// The leaves of other ranks' domains that rank `rank` needs: leaf B is needed if some leaf A
 /// of `rank` lies closer to it than `reach` times the larger of their h_max (reach >= 1; the
 /// density loop searches 1.1 H, so that h may grow without a new search). Ascending. The
@@ -64,7 +75,8 @@ struct HaloLists {
 /// Exchange halos: afterwards `p` holds this rank's particles and its halos merged in (key, ID)
 /// order, `keys` beside them, and `owned` marks its own (1) apart from the halos (0). On entry
 /// `p` and `keys` hold exactly this rank's domain (after migrate; drop old halos first with
-/// Particles::select(owned)). Collective.
+/// Particles::select(owned)). `extents`: every leaf's (leaf_extents), or this rank's and its
+/// neighbours' (near_leaf_extents): the same halos. Collective.
 void exchange_halos(Particles& p, std::vector<std::uint64_t>& keys,
                     std::vector<std::uint8_t>& owned, const KeyTree& tree,
                     std::span<const LeafExtent> extents, const Domains& domains, double reach,
