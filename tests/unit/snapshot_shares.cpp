@@ -3,6 +3,7 @@
 // any share count (more shares than particles included); a pool (flaw thresholds) as
 // write_snapshot writes it is read as the entries the share's particles address, no more.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <cstring>
 #include <vector>
@@ -133,6 +134,20 @@ TEST(SnapshotShares, APoolIsReadAsTheEntriesOfTheShare) {
     SCOPED_TRACE(shares);
     expect_same(concatenated(dir.file("reversed.h5"), shares, whole.size()), whole);
     expect_own_entries_only(dir.file("reversed.h5"), shares);
+  }
+  // Without FirstFlawIndices (a ragged array in particle order, as SWIFT's scripts write it)
+  // the file is read whole and narrowed: the same particles and entries.
+  const std::string ragged = dir.file("ragged.h5");
+  io::write_snapshot(ragged, s);
+  {
+    const hid_t f = H5Fopen(ragged.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    ASSERT_GE(H5Ldelete(f, "/PartType0/FirstFlawIndices", H5P_DEFAULT), 0);
+    H5Fclose(f);
+  }
+  for (std::size_t shares : {2, 3}) {
+    SCOPED_TRACE(shares);
+    expect_same(concatenated(ragged, shares, whole.size()), whole);
   }
 }
 
