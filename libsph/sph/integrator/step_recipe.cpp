@@ -87,7 +87,6 @@ StepRecipe::StepRecipe(const scene::Scene& scene, Particles& p,
   }
   // Flaws drawn at the start take the densities the continuity start sums (finish_start).
   if (scene_.fracture && !continuity_start_pending_) start_fracture(p, share_of);
-  if (continuity_start_pending_ && scene_.fracture) fracture_start_pending_ = true;
   if (scene_.self_gravity) {
     require(p, physics::gravity_fields);
     self_gravity_.emplace(*scene_.self_gravity, scene_.hydro, scene_.run.dimension, p, scene_.path);
@@ -421,10 +420,10 @@ bool StepRecipe::continuity() const {
 }
 
 // The continuity equation starts from the IC's densities; where the IC has none (or a
-// non-positive one), from the kernel sum at the IC's positions.
-// The sums wait for finish_start: the density stage's own path on the sorted particles (over
-// ranks, with the halos of the decomposition), so that they are the same bits for every rank
-// count. Every rank must agree that its share is usable.
+// non-positive one), from the kernel sums at the IC's positions, which wait for finish_start:
+// the density stage's own path on the sorted particles (over ranks, with the halos of the
+// decomposition), so that they are the same bits for every rank count. Every rank must agree
+// that its share is usable.
 void StepRecipe::start_continuity(Particles& p, bool has_density,
                                   const parallel::Communicator& share_of) {
   p.require(Field::density_rate);
@@ -433,7 +432,6 @@ void StepRecipe::start_continuity(Particles& p, bool has_density,
   const bool usable =
       has_density && std::all_of(rho.begin(), rho.end(), [](double r) { return r > 0; });
   if (!share_of.any(!usable)) return;
-  continuity_summed_ = true;
   continuity_start_pending_ = true;
 }
 
@@ -465,8 +463,7 @@ void StepRecipe::finish_start(Particles& p, const parallel::Communicator& share_
   density_config_ = nullptr;
   density_floors_ = floors;
   continuity_start_pending_ = false;
-  if (fracture_start_pending_) start_fracture(p, share_of);
-  fracture_start_pending_ = false;
+  if (scene_.fracture) start_fracture(p, share_of);  // deferred by the constructor
 }
 
 // The solids among the run's materials (those with a shear modulus); Tillotson solids that

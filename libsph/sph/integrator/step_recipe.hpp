@@ -105,9 +105,6 @@ class StepRecipe {
   /// The initial conditions' fields that no stage of this scene keeps current, dropped at
   /// set-up so that snapshots never repeat them as this run's.
   const std::vector<Field>& dropped_fields() const { return dropped_; }
-  /// Whether the continuity density started from kernel sums (the initial conditions had no
-  /// usable densities).
-  bool continuity_started_from_sums() const { return continuity_summed_; }
   /// What the start needs the particles' neighbours for (the continuity density's kernel
   /// sums where the initial conditions have no densities, then flaws drawn with those
   /// densities), once the domain is set over ranks. Collective; nothing to do when the
@@ -163,9 +160,8 @@ class StepRecipe {
   GravityTotals gravity_totals_;
   DensityFloors density_floors_;
   std::vector<Field> dropped_;
-  std::vector<std::uint8_t> active_;  // empty: all active
-  bool continuity_summed_ = false;
-  bool continuity_start_pending_ = false, fracture_start_pending_ = false;  // finish_start
+  std::vector<std::uint8_t> active_;       // empty: all active
+  bool continuity_start_pending_ = false;  // kernel sums (then flaws) for finish_start
   const physics::HydroConfig* density_config_ = nullptr;  // the density stage's, if not [hydro]'s
   std::optional<std::int64_t> active_at_;  // the step's active time (time bins), or none
   StepLengths lengths_;                    // the step's lengths (for a density restart)

@@ -109,7 +109,15 @@ double si_to_cgs(const Dimension& d) {
          std::pow(units::si_temperature_in_cgs, d.temperature);
 }
 
-std::optional<Field> pool_indexed_by(Field f);
+/// The pool field that `f` indexes (first or count), if any.
+std::optional<Field> pool_indexed_by(Field f) {
+  for (const auto& fi : all_fields())
+    if (fi.kind == FieldKind::pool) {
+      const PoolIndex ix = pool_index_of(fi.field);
+      if (ix.first == f || ix.count == f) return fi.field;
+    }
+  return std::nullopt;
+}
 
 // This process's rows of a dataset: rows [first, first + count) of `total`, where no
 // process writes more than `largest` (every process then makes the same number of write calls,
@@ -160,10 +168,9 @@ void write_field(hid_t group, const Particles& p, Field f, const FilePart& part,
     throw std::runtime_error("HDF5: cannot set the allocation of dataset " + name);
   const int comps = component_count(fi.kind);
   const bool is_pool = fi.kind == FieldKind::pool;
+  const FilePart::Pool& in_pool = part.pools[static_cast<std::size_t>(f)];
   const Share share = is_pool
-                          ? Share{part.pools[static_cast<std::size_t>(f)].first, p.pool(f).size(),
-                                  part.pools[static_cast<std::size_t>(f)].total,
-                                  part.pools[static_cast<std::size_t>(f)].largest}
+                          ? Share{in_pool.first, p.pool(f).size(), in_pool.total, in_pool.largest}
                           : Share{part.first_row, p.size(), part.total_rows, part.largest_share};
   const hsize_t width = is_pool ? 1 : static_cast<hsize_t>(comps);
   const hsize_t dims[2] = {share.total, width};
@@ -245,16 +252,6 @@ bool listed_for_writing(Field f, const std::vector<Field>& extra,
     return std::find(list.begin(), list.end(), f) != list.end();
   };
   return (info(f).written || listed(extra)) && !listed(excluded);
-}
-
-/// The pool field that `f` indexes (first or count), if any.
-std::optional<Field> pool_indexed_by(Field f) {
-  for (const auto& fi : all_fields())
-    if (fi.kind == FieldKind::pool) {
-      const PoolIndex ix = pool_index_of(fi.field);
-      if (ix.first == f || ix.count == f) return fi.field;
-    }
-  return std::nullopt;
 }
 
 /// Whether a file of particles `p` carries field f (write_contents, estimated_file_bytes and

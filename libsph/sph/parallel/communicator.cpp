@@ -158,6 +158,13 @@ std::string Communicator::first_message(const std::string& message) const {
   return {};
 }
 
+std::int64_t Communicator::sum_before(std::int64_t value) const {
+  const std::vector<std::int64_t> all = gather_all(std::vector<std::int64_t>{value});
+  std::int64_t before = 0;
+  for (int r = 0; r < rank_; ++r) before += all[static_cast<std::size_t>(r)];
+  return before;
+}
+
 std::vector<double> Communicator::gather_all(std::span<const double> values) const {
   static_assert(sizeof(double) == sizeof(std::int64_t));
   std::vector<std::int64_t> bits(values.size());

@@ -57,6 +57,9 @@ class Communicator {
   std::vector<std::int64_t> gather_all(std::span<const std::int64_t> values) const;
   /// The same for doubles, bit for bit.
   std::vector<double> gather_all(std::span<const double> values) const;
+  /// The sum of `value` over the ranks before this one (where this rank's rows start in the
+  /// ranks' concatenation).
+  std::int64_t sum_before(std::int64_t value) const;
   /// Personalised all-to-all: `send[r]` goes to rank r (send.size() == size()); returns what
   /// each rank sent to this one, indexed by source rank.
   std::vector<std::vector<std::byte>> exchange(

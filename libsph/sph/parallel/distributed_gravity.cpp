@@ -209,9 +209,7 @@ gravity::GravityResult direct_over_ranks(ConstVec3Span x, std::span<const double
                                          std::span<const std::uint8_t> active,
                                          const Communicator& comm) {
   const std::size_t n = x.x.size();
-  const auto counts = comm.gather_all(std::vector<std::int64_t>{static_cast<std::int64_t>(n)});
-  std::size_t own_at = 0;
-  for (int r = 0; r < comm.rank(); ++r) own_at += static_cast<std::size_t>(counts[r]);
+  const auto own_at = static_cast<std::size_t>(comm.sum_before(static_cast<std::int64_t>(n)));
   const std::vector<double> ax_in = comm.gather_all(x.x), ay_in = comm.gather_all(x.y),
                             az_in = comm.gather_all(x.z), m_in = comm.gather_all(mass);
   const std::vector<double> h_in =

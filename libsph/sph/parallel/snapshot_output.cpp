@@ -38,7 +38,6 @@ Layout layout_of(const Particles& p, const Communicator& comm, const std::vector
   };
   Layout layout;
   io::FilePart& part = layout.part;
-  part.collective = true;
   for (int r = 0; r < comm.size(); ++r) {
     if (r == comm.rank()) part.first_row = part.total_rows;
     part.total_rows += of(r, 0);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <numeric>
 #include <utility>
 #include <vector>
@@ -34,34 +33,18 @@ struct Draw {
 
 Draw everyone(const Particles& p, const parallel::Communicator& comm) {
   const std::size_t n = p.size();
-  const auto mat = p.integer(Field::material_id);
-  const auto id = p.integer(Field::particle_id);
-  const auto mass = p.real(Field::mass);
-  const bool has_density = p.has(Field::density);
-  // Four int64 words per particle; the doubles travel as their bits.
-  std::vector<std::int64_t> mine(4 * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double rho = has_density ? p.real(Field::density)[i] : std::nan("");
-    mine[4 * i] = mat[i];
-    mine[4 * i + 1] = id[i];
-    std::memcpy(&mine[4 * i + 2], &mass[i], sizeof(double));
-    std::memcpy(&mine[4 * i + 3], &rho, sizeof(double));
+  std::vector<double> density(n, std::nan(""));
+  if (p.has(Field::density)) {
+    const auto rho = p.real(Field::density);
+    density.assign(rho.begin(), rho.end());
   }
-  const std::vector<std::int64_t> all = comm.distributed() ? comm.gather_all(mine) : mine;
-  // This rank's particles start after the counts of the ranks before it.
-  const auto counts = comm.gather_all(std::vector<std::int64_t>{static_cast<std::int64_t>(n)});
-  std::size_t before = 0;
-  for (int r = 0; r < comm.rank(); ++r) before += static_cast<std::size_t>(counts[r]);
-  Draw d;
-  const std::size_t total = all.size() / 4;
-  d.material.resize(total), d.id.resize(total), d.mass.resize(total), d.density.resize(total);
-  d.local.assign(total, -1);
-  for (std::size_t k = 0; k < total; ++k) {
-    d.material[k] = all[4 * k];
-    d.id[k] = all[4 * k + 1];
-    std::memcpy(&d.mass[k], &all[4 * k + 2], sizeof(double));
-    std::memcpy(&d.density[k], &all[4 * k + 3], sizeof(double));
-  }
+  Draw d{comm.gather_all(p.integer(Field::material_id)),
+         comm.gather_all(p.integer(Field::particle_id)),
+         comm.gather_all(p.real(Field::mass)),
+         comm.gather_all(std::span<const double>(density)),
+         {}};
+  d.local.assign(d.id.size(), -1);
+  const auto before = static_cast<std::size_t>(comm.sum_before(static_cast<std::int64_t>(n)));
   for (std::size_t i = 0; i < n; ++i) d.local[before + i] = static_cast<std::int64_t>(i);
   return d;
 }
